@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.16)
+project(hvio VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HVIO_WERROR "Treat warnings in project code as errors" ON)
+option(HVIO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HVIO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video calib3d features2d)
+find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GeographicLib REQUIRED)
+
+# Project-wide compile settings applied to every hvio target (third-party headers are SYSTEM).
+add_library(hvio_warnings INTERFACE)
+target_compile_options(hvio_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(HVIO_WERROR)
+  target_compile_options(hvio_warnings INTERFACE -Werror)
+endif()
+
+# hvio_add_module(<name> SOURCES ... DEPENDS ...): library target hvio_<name>, alias hvio::<name>.
+function(hvio_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_library(hvio_${name} ${ARG_SOURCES})
+  add_library(hvio::${name} ALIAS hvio_${name})
+  target_include_directories(hvio_${name} PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+  target_link_libraries(hvio_${name} PUBLIC ${ARG_DEPENDS} PRIVATE hvio_warnings)
+endfunction()
+
+add_subdirectory(lib)
+add_subdirectory(eval)
+add_subdirectory(apps)
+
+if(HVIO_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HVIO_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,20 @@
+// Each subcommand lives in its own cmd_<name>.cpp and registers itself on the root app.
+// Callbacks throw hvio::InputError for bad input; main() turns it into exit code 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace hvio::app {
+
+// Thrown by a subcommand that exists in the interface but not yet in the implementation.
+struct NotImplemented {
+  const char* command;
+};
+
+void addSimulateCommand(CLI::App& app);
+void addRunCommand(CLI::App& app);
+void addEvalCommand(CLI::App& app);
+void addCompareCommand(CLI::App& app);
+void addDemoCommand(CLI::App& app);
+
+}  // namespace hvio::app

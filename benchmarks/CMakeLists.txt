@@ -1,0 +1,2 @@
+# Google Benchmark programs: speed targets are measured and reported here, never asserted in
+# unit tests.

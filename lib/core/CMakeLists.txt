@@ -1,0 +1,3 @@
+hvio_add_module(core
+  SOURCES camera.cpp error.cpp lie.cpp
+  DEPENDS Eigen3::Eigen opencv_core)

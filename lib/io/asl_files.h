@@ -1,0 +1,34 @@
+// The per-sensor CSV files of an ASL folder (DESIGN §4, §6) and the TUM trajectory format.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/measurements.h"
+#include "io/csv.h"
+
+namespace hvio {
+
+// A trajectory of states. EuRoC estimate files always have poses; velocity and biases only
+// when the file has those columns (has_velocity), TUM files never do.
+struct StateTrajectory {
+  std::vector<NavState> states;
+  bool has_velocity = false;
+};
+
+// EuRoC state columns: t_ns, p xyz, q wxyz [, v xyz, b_w xyz, b_a xyz].
+StateTrajectory readStateCsv(const std::string& path);
+void writeStateCsv(const std::string& path, const std::vector<NavState>& states);
+
+// TUM: "t[s] x y z qx qy qz qw", space separated, '#' comments.
+StateTrajectory readTum(const std::string& path);
+void writeTum(const std::string& path, const std::vector<NavState>& states);
+
+std::vector<RtkSample> readRtkCsv(const std::string& path);
+void writeRtkCsv(const std::string& path, const std::vector<RtkSample>& samples);
+
+// One row of imu0/data.csv.
+ImuSample parseImuRow(const CsvRow& row);
+void writeImuCsv(const std::string& path, const std::vector<ImuSample>& samples);
+
+}  // namespace hvio

@@ -1,0 +1,256 @@
+#include "io/config.h"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "io/yaml_util.h"
+
+namespace hvio {
+namespace fs = std::filesystem;
+
+struct Config::State {
+  std::map<std::string, std::string> origin;  // dotted key -> file (or "--set") that set it
+  std::set<std::string> used;
+};
+
+namespace {
+
+constexpr int kMaxBaseDepth = 16;
+
+std::string joinKey(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+// Records `source` as the origin of every leaf below node.
+void recordOrigins(const YAML::Node& node, const std::string& prefix, const std::string& source,
+                   std::map<std::string, std::string>* origin) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      recordOrigins(kv.second, joinKey(prefix, kv.first.as<std::string>()), source, origin);
+    }
+  } else {
+    (*origin)[prefix] = source;
+  }
+}
+
+// Deep-merges overlay into base (maps merge key by key; anything else replaces).
+YAML::Node merge(const YAML::Node& base, const YAML::Node& overlay) {
+  if (!base.IsMap() || !overlay.IsMap()) return YAML::Clone(overlay);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : overlay) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = out[key] ? merge(out[key], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+YAML::Node loadLayered(const std::string& path, int depth,
+                       std::map<std::string, std::string>* origin) {
+  if (depth > kMaxBaseDepth) throw InputError(path, 0, "base", "too many nested base files");
+  YAML::Node node = loadYamlFile(path);
+  if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+  if (!node.IsMap()) throw InputError(path, yamlLine(node), "", "a config must be a YAML map");
+  YAML::Node base_tree(YAML::NodeType::Map);
+  if (const YAML::Node base = node["base"]) {
+    const std::string base_name = yamlString(base, "base", path);
+    const fs::path base_path = fs::path(path).parent_path() / base_name;
+    if (!fs::exists(base_path)) {
+      throw InputError(path, yamlLine(base), "base", "file '" + base_path.string() + "' not found");
+    }
+    base_tree = loadLayered(base_path.string(), depth + 1, origin);
+    node.remove("base");
+  }
+  recordOrigins(node, "", path, origin);
+  return merge(base_tree, node);
+}
+
+void applyOverride(const std::string& assignment, YAML::Node* tree,
+                   std::map<std::string, std::string>* origin) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("--set", 0, assignment, "expected key=value");
+  }
+  const std::string key = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::ParserException& e) {
+    throw InputError("--set", 0, key, "invalid value: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  YAML::Node node = *tree;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (parts[i].empty()) throw InputError("--set", 0, key, "empty key component");
+    if (node[parts[i]] && !node[parts[i]].IsMap()) {
+      throw InputError("--set", 0, key, "'" + parts[i] + "' is a value, not a section");
+    }
+    if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    node.reset(node[parts[i]]);
+  }
+  node[parts.back()] = value;
+  recordOrigins(value, key, "--set " + assignment, origin);
+}
+
+void collectUnused(const YAML::Node& node, const std::string& prefix,
+                   const std::set<std::string>& used, std::vector<std::string>* unused) {
+  if (node.IsMap() && node.size() > 0) {
+    for (const auto& kv : node) {
+      collectUnused(kv.second, joinKey(prefix, kv.first.as<std::string>()), used, unused);
+    }
+  } else if (!used.count(prefix)) {
+    unused->push_back(prefix);
+  }
+}
+
+}  // namespace
+
+Config::Config(YAML::Node tree, std::shared_ptr<State> state)
+    : tree_(std::move(tree)), state_(std::move(state)) {}
+
+Config Config::fromFile(const std::string& path, const std::vector<std::string>& overrides) {
+  auto state = std::make_shared<State>();
+  YAML::Node tree = loadLayered(path, 0, &state->origin);
+  for (const std::string& o : overrides) applyOverride(o, &tree, &state->origin);
+  return Config(tree, state);
+}
+
+Config Config::fromString(const std::string& yaml, const std::string& source_name,
+                          const std::vector<std::string>& overrides) {
+  auto state = std::make_shared<State>();
+  YAML::Node tree;
+  try {
+    tree = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source_name, e.mark.line + 1, "", "invalid YAML: " + e.msg);
+  }
+  if (tree.IsNull()) tree = YAML::Node(YAML::NodeType::Map);
+  if (!tree.IsMap()) throw InputError(source_name, 0, "", "a config must be a YAML map");
+  recordOrigins(tree, "", source_name, &state->origin);
+  for (const std::string& o : overrides) applyOverride(o, &tree, &state->origin);
+  return Config(tree, state);
+}
+
+ConfigSection Config::root() const { return ConfigSection(tree_, "", state_); }
+
+ConfigSection Config::section(const std::string& dotted_path) const {
+  ConfigSection s = root();
+  size_t start = 0;
+  while (start <= dotted_path.size() && !dotted_path.empty()) {
+    const auto dot = dotted_path.find('.', start);
+    s = s.child(dotted_path.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return s;
+}
+
+void Config::checkAllKeysUsed() const {
+  std::vector<std::string> unused;
+  collectUnused(tree_, "", state_->used, &unused);
+  if (unused.empty()) return;
+  const std::string& key = unused.front();
+  const auto it = state_->origin.find(key);
+  std::string others;
+  for (size_t i = 1; i < unused.size(); ++i) others += (i > 1 ? ", " : "") + unused[i];
+  throw InputError(it == state_->origin.end() ? "config" : it->second, 0, key,
+                   "unknown key" + (others.empty() ? "" : " (also unknown: " + others + ")"));
+}
+
+std::string Config::dump() const {
+  YAML::Emitter out;
+  out << tree_;
+  return out.c_str();
+}
+
+ConfigSection::ConfigSection(YAML::Node node, std::string path,
+                             std::shared_ptr<Config::State> state)
+    : node_(std::move(node)), path_(std::move(path)), state_(std::move(state)) {}
+
+std::string ConfigSection::keyPath(const std::string& key) const { return joinKey(path_, key); }
+
+InputError ConfigSection::error(const std::string& key, const std::string& what) const {
+  const std::string full = keyPath(key);
+  const auto it = state_->origin.find(full);
+  const std::string file = it == state_->origin.end() ? "config" : it->second;
+  const YAML::Node node = lookup(key);
+  const bool from_file = file.rfind("--set", 0) != 0;
+  return InputError(file, node && from_file ? yamlLine(node) : 0, full, what);
+}
+
+YAML::Node ConfigSection::lookup(const std::string& key) const {
+  if (!node_ || !node_.IsMap()) return YAML::Node();
+  return node_[key];
+}
+
+bool ConfigSection::has(const std::string& key) const { return static_cast<bool>(lookup(key)); }
+
+ConfigSection ConfigSection::child(const std::string& key) const {
+  const YAML::Node node = lookup(key);
+  if (node && !node.IsMap()) throw error(key, "expected a section (a map of keys)");
+  return ConfigSection(node ? node : YAML::Node(), keyPath(key), state_);
+}
+
+namespace {
+
+template <typename T>
+bool readScalar(const ConfigSection& section, const YAML::Node& node, const std::string& key,
+                const char* type_name, T* value) {
+  if (!node) return false;
+  if (!node.IsScalar()) throw section.error(key, std::string("expected a ") + type_name);
+  try {
+    *value = node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw section.error(key, "'" + node.Scalar() + "' is not a " + type_name);
+  }
+  return true;
+}
+
+}  // namespace
+
+void ConfigSection::get(const std::string& key, double* value) const {
+  if (readScalar(*this, lookup(key), key, "number", value)) {
+    state_->used.insert(keyPath(key));
+    if (!std::isfinite(*value)) throw error(key, "must be finite");
+  }
+}
+
+void ConfigSection::get(const std::string& key, int* value) const {
+  if (readScalar(*this, lookup(key), key, "integer", value)) state_->used.insert(keyPath(key));
+}
+
+void ConfigSection::get(const std::string& key, bool* value) const {
+  if (readScalar(*this, lookup(key), key, "boolean (true/false)", value)) {
+    state_->used.insert(keyPath(key));
+  }
+}
+
+void ConfigSection::get(const std::string& key, std::string* value) const {
+  if (readScalar(*this, lookup(key), key, "string", value)) state_->used.insert(keyPath(key));
+}
+
+void ConfigSection::get(const std::string& key, std::vector<double>* value) const {
+  const YAML::Node node = lookup(key);
+  if (!node) return;
+  if (!node.IsSequence()) throw error(key, "expected a list of numbers");
+  std::vector<double> out;
+  for (const auto& item : node) {
+    try {
+      out.push_back(item.as<double>());
+    } catch (const YAML::Exception&) {
+      throw error(key, "'" + item.Scalar() + "' is not a number");
+    }
+  }
+  *value = out;
+  state_->used.insert(keyPath(key));
+}
+
+}  // namespace hvio

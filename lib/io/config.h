@@ -1,0 +1,97 @@
+// Layered YAML configuration: a file, the files it names with `base:` (resolved relative to
+// it, deep-merged underneath), then `--set a.b.c=value` overrides. The config remembers every
+// key a module reads, so that checkAllKeysUsed() reports a misspelt or unsupported key with
+// the file and line that set it. No global state: each module reads its own section into its
+// own params struct.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/error.h"
+
+namespace hvio {
+
+class ConfigSection;
+
+class Config {
+ public:
+  static Config fromFile(const std::string& path, const std::vector<std::string>& overrides = {});
+  static Config fromString(const std::string& yaml, const std::string& source_name,
+                           const std::vector<std::string>& overrides = {});
+
+  ConfigSection root() const;
+  // Section at a dotted path ("estimator.frontend"); empty if absent.
+  ConfigSection section(const std::string& dotted_path) const;
+
+  // Throws InputError naming the first key that no module read.
+  void checkAllKeysUsed() const;
+  // The merged tree as YAML text (for run.json's config echo).
+  std::string dump() const;
+  const YAML::Node& tree() const { return tree_; }
+
+ private:
+  friend class ConfigSection;
+  struct State;
+  Config(YAML::Node tree, std::shared_ptr<State> state);
+  YAML::Node tree_;
+  std::shared_ptr<State> state_;
+};
+
+class ConfigSection {
+ public:
+  // Optional keys: if present the value is parsed (type-checked) into *value, otherwise *value
+  // keeps its default. Mistyped values throw InputError naming file, line and key.
+  void get(const std::string& key, double* value) const;
+  void get(const std::string& key, int* value) const;
+  void get(const std::string& key, bool* value) const;
+  void get(const std::string& key, std::string* value) const;
+  void get(const std::string& key, std::vector<double>* value) const;
+
+  // An enumerated string key: names maps each accepted spelling to its value.
+  template <typename E>
+  void getEnum(const std::string& key, const std::vector<std::pair<std::string, E>>& names,
+               E* value) const;
+
+  ConfigSection child(const std::string& key) const;
+  bool has(const std::string& key) const;
+  const std::string& path() const { return path_; }
+  // Full dotted name of a key of this section.
+  std::string keyPath(const std::string& key) const;
+  // InputError for key of this section with the file and line that set it.
+  InputError error(const std::string& key, const std::string& what) const;
+
+ private:
+  friend class Config;
+  ConfigSection(YAML::Node node, std::string path, std::shared_ptr<Config::State> state);
+  YAML::Node lookup(const std::string& key) const;
+
+  YAML::Node node_;
+  std::string path_;
+  std::shared_ptr<Config::State> state_;
+};
+
+template <typename E>
+void ConfigSection::getEnum(const std::string& key,
+                            const std::vector<std::pair<std::string, E>>& names, E* value) const {
+  std::string text;
+  for (const auto& [name, v] : names) {
+    if (v == *value) text = name;
+  }
+  get(key, &text);
+  std::string accepted;
+  for (const auto& [name, v] : names) {
+    if (name == text) {
+      *value = v;
+      return;
+    }
+    accepted += (accepted.empty() ? "" : "|") + name;
+  }
+  throw error(key, "'" + text + "' is not one of " + accepted);
+}
+
+}  // namespace hvio
