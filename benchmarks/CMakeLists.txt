@@ -1,2 +1,8 @@
 # Google Benchmark programs: speed targets are measured and reported here, never asserted in
 # unit tests.
+# hvio_add_benchmark(<name> SOURCES ... DEPENDS ...)
+function(hvio_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} benchmark::benchmark hvio_warnings)
+endfunction()

@@ -1,0 +1,1 @@
+# hvio::eval (DESIGN §1, §7).

@@ -12,3 +12,8 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(frontend)
+add_subdirectory(imu)
+add_subdirectory(estimator)
+add_subdirectory(sim)
+add_subdirectory(eval)

@@ -1,0 +1,1 @@
+# hvio::backend (DESIGN §1).

@@ -1,0 +1,1 @@
+# hvio::estimator (DESIGN §1).

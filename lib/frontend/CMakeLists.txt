@@ -1,0 +1,1 @@
+# hvio::frontend (DESIGN §1).

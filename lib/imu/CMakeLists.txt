@@ -1,0 +1,1 @@
+# hvio::imu (DESIGN §1).

@@ -1,0 +1,1 @@
+# hvio::init (DESIGN §1).

@@ -1,0 +1,1 @@
+# hvio::sim (DESIGN §1).
