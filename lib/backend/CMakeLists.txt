@@ -1,1 +1,3 @@
-# hvio::backend (DESIGN §1).
+hvio_add_module(backend
+  SOURCES pixel_deviation_params.cpp
+  DEPENDS hvio::init)

@@ -1,1 +1,3 @@
-# hvio::estimator (DESIGN §1).
+hvio_add_module(estimator
+  SOURCES estimator_params.cpp imu_only_phase.cpp pipeline.cpp run.cpp run_outputs.cpp
+  DEPENDS hvio::backend hvio::frontend hvio::imu hvio::init)

@@ -1,1 +1,3 @@
-# hvio::frontend (DESIGN §1).
+hvio_add_module(frontend
+  SOURCES feature_tracker.cpp frontend_params.cpp klt.cpp
+  DEPENDS hvio::io opencv_imgproc opencv_video opencv_calib3d)

@@ -1,1 +1,4 @@
-# hvio::imu (DESIGN §1).
+hvio_add_module(imu
+  SOURCES imu_factor.cpp imu_params.cpp pose_manifold.cpp preintegration.cpp propagation.cpp
+          static_alignment.cpp
+  DEPENDS hvio::io Ceres::ceres)

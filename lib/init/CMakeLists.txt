@@ -1,1 +1,3 @@
-# hvio::init (DESIGN §1).
+hvio_add_module(init
+  SOURCES init_params.cpp
+  DEPENDS hvio::frontend hvio::imu)

@@ -1,1 +1,2 @@
 # Tests of hvio::frontend.
+hvio_add_test(test_feature_tracker SOURCES test_feature_tracker.cpp DEPENDS hvio::frontend)

@@ -1,0 +1,35 @@
+# Default estimator config: the simulated downward-looking stereo MAV (configs/sim/*), paper
+# system (homography initialization + dynamic pixel deviation). Every key is optional; these
+# are the defaults, listed so that they can be seen and overridden with --set.
+estimator:
+  frontend:
+    max_features: 150
+    min_distance_px: 30
+    quality_level: 0.01
+    klt_window_px: 21
+    klt_pyramid_levels: 3
+    klt_max_iterations: 30
+    forward_backward_px: 0.5
+    ransac_threshold_px: 1.0
+    ransac_confidence: 0.99
+    stereo_epipolar_px: 2.0
+    stereo_min_depth_m: 0.1
+    stereo_max_depth_m: 100.0
+    keyframe_parallax_px: 10.0
+    keyframe_min_tracks: 20
+    coverage_grid_cols: 8
+    coverage_grid_rows: 5
+  imu:
+    gravity_mps2: 9.81
+    repropagate_gyro_bias_radps: 0.01
+    repropagate_accel_bias_mps2: 0.1
+    static_duration_s: 1.0
+    static_max_gyro_std_radps: 0.02
+    static_max_accel_std_mps2: 0.2
+  init:
+    method: homography
+    start_height_m: 1.0
+    min_features: 30
+  pixel_deviation:
+    mode: dynamic
+    fixed_px: 1.5

@@ -1,0 +1,19 @@
+#include "backend/pixel_deviation_params.h"
+
+namespace hvio::backend {
+
+const char* pixelDeviationModeName(PixelDeviationMode mode) {
+  return mode == PixelDeviationMode::kDynamic ? "dynamic" : "fixed";
+}
+
+PixelDeviationParams loadPixelDeviationParams(const ConfigSection& section) {
+  PixelDeviationParams p;
+  section.getEnum<PixelDeviationMode>(
+      "mode", {{"dynamic", PixelDeviationMode::kDynamic}, {"fixed", PixelDeviationMode::kFixed}},
+      &p.mode);
+  section.get("fixed_px", &p.fixed_px);
+  if (!(p.fixed_px > 0.0)) throw section.error("fixed_px", "must be > 0");
+  return p;
+}
+
+}  // namespace hvio::backend

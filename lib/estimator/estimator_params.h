@@ -1,0 +1,24 @@
+// All settings of `hvio run`: the `estimator` section of a config (DESIGN §8), one params struct
+// per module.
+#pragma once
+
+#include "backend/pixel_deviation_params.h"
+#include "frontend/frontend_params.h"
+#include "imu/imu_params.h"
+#include "init/init_params.h"
+#include "io/config.h"
+
+namespace hvio::estimator {
+
+struct EstimatorParams {
+  frontend::FrontendParams frontend;
+  imu::ImuParams imu;
+  init::InitParams init;
+  backend::PixelDeviationParams pixel_deviation;
+};
+
+// Reads estimator.{frontend,imu,init,pixel_deviation}.*; throws InputError on a bad value.
+// Unknown keys are reported by the caller's Config::checkAllKeysUsed().
+EstimatorParams loadEstimatorParams(const Config& config);
+
+}  // namespace hvio::estimator

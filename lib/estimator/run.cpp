@@ -1,0 +1,67 @@
+#include "estimator/run.h"
+
+#include <chrono>
+
+#include <spdlog/spdlog.h>
+
+#include "core/error.h"
+#include "estimator/pipeline.h"
+#include "estimator/run_outputs.h"
+#include "estimator/stage_timer.h"
+#include "io/asl_reader.h"
+
+namespace hvio::estimator {
+
+RunSummary runEstimator(const RunOptions& options, const ProgressFn& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const Config config = Config::fromFile(options.config_file, options.overrides);
+  const EstimatorParams params = loadEstimatorParams(config);
+  config.checkAllKeysUsed();
+  checkRunDirectory(options.out_dir);
+  std::unique_ptr<DataSource> source = openAslDataset(options.dataset_dir);
+
+  Pipeline pipeline(params, source->calibration());
+  RunRecord& record = pipeline.record();
+  const size_t total = source->numStereoFrames();
+  size_t frames = 0;
+  while (true) {
+    std::optional<Measurement> m;
+    {
+      ScopedStageTimer timer(&record.timing_ms, "read");
+      m = source->next();
+    }
+    if (!m) break;
+    pipeline.process(*m);
+    if (std::holds_alternative<StereoFrame>(*m)) {
+      ++frames;
+      if (progress) progress(frames, total);
+    }
+  }
+  pipeline.finish();
+  if (record.counts.imu_samples == 0) {
+    throw InputError(AslLayout(options.dataset_dir).imu() + "/data.csv", 0, "",
+                     "no IMU samples: the estimator needs the IMU");
+  }
+  if (source->skipped().total() > 0) {
+    spdlog::warn("{}: skipped {} stereo frames (missing {}, unreadable {}, unmatched {})",
+                 options.dataset_dir, source->skipped().total(), source->skipped().missing_image,
+                 source->skipped().unreadable_image, source->skipped().unmatched_left);
+  }
+
+  RunInfo info;
+  info.dataset = options.dataset_dir;
+  info.config_file = options.config_file;
+  info.overrides = options.overrides;
+  info.init_method = init::initMethodName(params.init.method);
+  // Output writing is not part of wall_s: run.json is written with it.
+  info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  writeRunDirectory(options.out_dir, record, info, config);
+  RunSummary summary;
+  summary.frames = frames;
+  summary.trajectory_rows = record.trajectory.size();
+  summary.wall_s = info.wall_s;
+  summary.real_time_factor = realTimeFactor(record, info.wall_s);
+  return summary;
+}
+
+}  // namespace hvio::estimator

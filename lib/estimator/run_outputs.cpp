@@ -1,0 +1,185 @@
+#include "estimator/run_outputs.h"
+
+#include <filesystem>
+#include <iomanip>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/error.h"
+#include "core/time.h"
+#include "io/asl_files.h"
+#include "io/atomic_file.h"
+#include "io/json.h"
+
+namespace hvio::estimator {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kVersion = "0.1.0";
+
+// A YAML scalar as the JSON value it reads as: bool, integer, number, else string.
+Json scalarToJson(const YAML::Node& node) {
+  const std::string& text = node.Scalar();
+  if (text == "true" || text == "false") return Json(text == "true");
+  try {
+    size_t used = 0;
+    const long long i = std::stoll(text, &used);
+    if (used == text.size()) return Json(static_cast<int64_t>(i));
+    const double d = std::stod(text, &used);
+    if (used == text.size()) return Json(d);
+  } catch (const std::exception&) {
+    // Not a number: a string.
+  }
+  return Json(text);
+}
+
+Json yamlToJson(const YAML::Node& node) {
+  if (node.IsMap()) {
+    Json out = Json::object();
+    for (const auto& kv : node) out[kv.first.as<std::string>()] = yamlToJson(kv.second);
+    return out;
+  }
+  if (node.IsSequence()) {
+    Json out = Json::array();
+    for (const auto& item : node) out.push(yamlToJson(item));
+    return out;
+  }
+  if (node.IsScalar()) return scalarToJson(node);
+  return Json();
+}
+
+Json vecToJson(const Vec3& v) {
+  Json out = Json::array();
+  for (int k = 0; k < 3; ++k) out.push(v[k]);
+  return out;
+}
+
+Json initJson(const std::string& method) {
+  Json init = Json::object();
+  init["method"] = method;
+  init["success"] = false;
+  init["t_ns"] = Json();
+  init["window_t_start_ns"] = Json();
+  init["window_t_end_ns"] = Json();
+  init["chosen_solution"] = Json();
+  init["scale"] = Json();
+  init["homography_inliers"] = Json();
+  init["homography_indicator"] = Json::array();
+  return init;
+}
+
+Json alignmentJson(const imu::StaticAlignment& a) {
+  Json out = Json::object();
+  out["t_ns"] = a.state.t_ns;
+  out["samples"] = a.num_samples;
+  out["at_rest"] = a.at_rest;
+  out["gyro_std_radps"] = a.gyro_std_radps;
+  out["accel_std_mps2"] = a.accel_std_mps2;
+  out["bias_gyro_radps"] = vecToJson(a.state.bias_gyro_radps);
+  out["bias_accel_mps2"] = vecToJson(a.state.bias_accel_mps2);
+  return out;
+}
+
+}  // namespace
+
+double realTimeFactor(const RunRecord& record, double wall_s) {
+  if (!(wall_s > 0.0) || !record.t_first_ns) return 0.0;
+  return nsToSeconds(*record.t_last_ns - *record.t_first_ns) / wall_s;
+}
+
+void checkRunDirectory(const std::string& out_dir) {
+  if (out_dir.empty()) throw InputError("--out", 0, "--out", "empty path");
+  const fs::path dir(out_dir);
+  if (!fs::exists(dir)) {
+    const fs::path parent = fs::absolute(dir).parent_path();
+    if (!fs::is_directory(parent)) {
+      throw InputError(out_dir, 0, "--out",
+                       "parent folder '" + parent.string() + "' does not exist");
+    }
+    return;
+  }
+  if (!fs::is_directory(dir)) throw InputError(out_dir, 0, "--out", "exists and is not a folder");
+  if (!fs::is_empty(dir) && !fs::exists(dir / "run.json")) {
+    throw InputError(out_dir, 0, "--out",
+                     "folder exists and is not a previous run (no run.json); not replacing it");
+  }
+}
+
+void writeFeaturesCsv(const std::string& path, const std::vector<FrameStatsRow>& rows) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    // sigma_px (paper eq. 17/20) stays empty until the back end computes it.
+    out << "#timestamp [ns],tracks,new,stereo_matches,coverage,parallax_px,keyframe,"
+           "rejected_flow,rejected_ransac,rejected_stereo,sigma_px\n";
+    out << std::setprecision(6);
+    for (const FrameStatsRow& r : rows) {
+      const frontend::FrameStats& s = r.stats;
+      out << r.t_ns << ',' << s.tracked << ',' << s.detected << ',' << s.stereo_matches << ','
+          << s.coverage << ',' << s.parallax_px << ',' << (s.keyframe ? 1 : 0) << ','
+          << s.rejected_flow << ',' << s.rejected_ransac << ',' << s.rejected_stereo << ",\n";
+    }
+  });
+}
+
+void writeRunJson(const std::string& path, const RunRecord& record, const RunInfo& info,
+                  const Config& config) {
+  Json root = Json::object();
+  root["version"] = kVersion;
+  root["dataset"] = info.dataset;
+  root["config"] = yamlToJson(config.tree());
+  root["config_file"] = info.config_file;
+  Json overrides = Json::array();
+  for (const std::string& o : info.overrides) overrides.push(o);
+  root["config_overrides"] = overrides;
+
+  Json phases = Json::array();
+  for (const Phase& p : record.phases) {
+    Json phase = Json::object();
+    phase["name"] = p.name;
+    phase["t_start_ns"] = p.t_start_ns;
+    phase["t_end_ns"] = p.t_end_ns;
+    phases.push(phase);
+  }
+  root["phases"] = phases;
+  root["init"] = initJson(info.init_method);
+
+  Json counts = Json::object();
+  counts["imu_samples"] = record.counts.imu_samples;
+  counts["stereo_frames"] = record.counts.stereo_frames;
+  counts["rtk_samples"] = record.counts.rtk_samples;
+  counts["keyframes"] = record.counts.keyframes;
+  counts["features_detected"] = record.counts.features_detected;
+  counts["trajectory_rows"] = record.trajectory.size();
+  counts["frames_without_later_imu"] = record.counts.frames_without_later_imu;
+  root["counts"] = counts;
+  root["alignment"] = record.alignment ? alignmentJson(*record.alignment) : Json();
+
+  Json timing = Json::object();
+  for (const auto& [stage, ms] : record.timing_ms) timing[stage] = ms;
+  timing["total"] = info.wall_s * 1e3;
+  root["timing_ms"] = timing;
+  root["real_time_factor"] = info.wall_s > 0.0 ? Json(realTimeFactor(record, info.wall_s)) : Json();
+  writeFileAtomically(path, [&](std::ostream& out) { root.dump(out); });
+}
+
+void writeRunDirectory(const std::string& out_dir, const RunRecord& record, const RunInfo& info,
+                       const Config& config) {
+  checkRunDirectory(out_dir);
+  const fs::path dir(out_dir);
+  const fs::path partial = dir.string() + ".partial";
+  fs::remove_all(partial);
+  fs::create_directories(partial);
+  try {
+    writeStateCsv((partial / "trajectory.csv").string(), record.trajectory);
+    writeTum((partial / "trajectory.tum").string(), record.trajectory);
+    writeFeaturesCsv((partial / "features.csv").string(), record.frame_stats);
+    writeRunJson((partial / "run.json").string(), record, info, config);
+    fs::remove_all(dir);
+    fs::rename(partial, dir);
+  } catch (...) {
+    fs::remove_all(partial);
+    throw;
+  }
+}
+
+}  // namespace hvio::estimator

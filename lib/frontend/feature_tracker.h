@@ -1,0 +1,51 @@
+// Stereo feature tracker following VINS-Fusion (paper III.A): Shi-Tomasi detection with a
+// minimum-distance mask, pyramidal KLT left(k) -> left(k+1) and left -> right with
+// forward-backward checks, fundamental-matrix RANSAC on undistorted coordinates, a stereo
+// epipolar and depth test from the calibrated T_c0_c1, persistent ids and keyframe choice.
+#pragma once
+
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "core/calibration.h"
+#include "core/measurements.h"
+#include "frontend/frame_features.h"
+#include "frontend/frontend_params.h"
+#include "frontend/klt.h"
+
+namespace hvio::frontend {
+
+class FeatureTracker {
+ public:
+  FeatureTracker(const FrontendParams& params, const Calibration& calibration);
+
+  // Processes the next frame (increasing t_ns). Throws std::invalid_argument on an image that is
+  // not 8-bit single channel of the calibrated size.
+  FrameFeatures process(const StereoFrame& frame);
+
+ private:
+  void trackTemporal(const Pyramid& left, double dt_s, FrameStats* stats);
+  // Keeps the inliers of the fundamental matrix between prev_xy and the current tracks.
+  void rejectWithRansac(const std::vector<Vec2>& prev_xy, FrameStats* stats);
+  void detectNew(const cv::Mat& left, FrameStats* stats);
+  void matchStereo(const Pyramid& left, const cv::Mat& right, FrameFeatures* out) const;
+  bool stereoConsistent(const Vec2& xy0, const Vec2& xy1) const;
+  void chooseKeyframe(FrameFeatures* out);
+  double coverage() const;
+  void checkImage(const cv::Mat& image, const CameraModel& model, const char* which) const;
+
+  FrontendParams params_;
+  Calibration calibration_;
+  Mat3 R_c1_c0_;
+  Vec3 t_c1_c0_;
+  Mat3 essential_c1_c0_;  // x1^T E x0 = 0 for undistorted normalized [x, y, 1]
+  std::optional<Pyramid> previous_left_;
+  int64_t previous_t_ns_ = 0;
+  std::vector<FeatureObservation> tracks_;  // current features, right observations unset
+  int64_t next_id_ = 0;
+  // Left normalized coordinates of the features of the last keyframe, by id.
+  std::unordered_map<int64_t, Vec2> keyframe_xy_;
+};
+
+}  // namespace hvio::frontend

@@ -1,0 +1,69 @@
+#include "imu/static_alignment.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/time.h"
+
+namespace hvio::imu {
+
+namespace {
+
+// Root mean square deviation of the vectors from their mean (norm of the per-axis std).
+double vectorStd(const std::vector<Vec3>& values, const Vec3& mean) {
+  double sum = 0.0;
+  for (const Vec3& v : values) sum += (v - mean).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(values.size()));
+}
+
+}  // namespace
+
+bool StaticAligner::add(const ImuSample& sample) {
+  samples_.push_back(sample);
+  return ready();
+}
+
+bool StaticAligner::ready() const {
+  return !samples_.empty() &&
+         nsToSeconds(samples_.back().t_ns - samples_.front().t_ns) >= params_.static_duration_s;
+}
+
+StaticAlignment StaticAligner::align() const {
+  if (samples_.empty()) throw std::logic_error("StaticAligner::align: no IMU samples");
+  std::vector<Vec3> gyro;
+  std::vector<Vec3> accel;
+  Vec3 gyro_mean = Vec3::Zero();
+  Vec3 accel_mean = Vec3::Zero();
+  for (const ImuSample& s : samples_) {
+    gyro.push_back(s.w_b_radps);
+    accel.push_back(s.a_b_mps2);
+    gyro_mean += s.w_b_radps;
+    accel_mean += s.a_b_mps2;
+  }
+  const double n = static_cast<double>(samples_.size());
+  gyro_mean /= n;
+  accel_mean /= n;
+
+  StaticAlignment out;
+  out.num_samples = samples_.size();
+  out.gyro_std_radps = vectorStd(gyro, gyro_mean);
+  out.accel_std_mps2 = vectorStd(accel, accel_mean);
+  out.at_rest = out.gyro_std_radps <= params_.static_max_gyro_std_radps &&
+                out.accel_std_mps2 <= params_.static_max_accel_std_mps2;
+
+  // At rest the specific force is the reaction to gravity: R_w_b * f_b = (0, 0, g).
+  const Quat q_tilt = Quat::FromTwoVectors(accel_mean, Vec3::UnitZ());
+  const Mat3 R_tilt = q_tilt.toRotationMatrix();
+  const double yaw = std::atan2(R_tilt(1, 0), R_tilt(0, 0));
+  const Quat q_w_b = (Eigen::AngleAxisd(-yaw, Vec3::UnitZ()) * q_tilt).normalized();
+
+  out.state.t_ns = samples_.front().t_ns;
+  out.state.q_w_b = q_w_b;
+  out.state.bias_gyro_radps = gyro_mean;
+  // Only the accelerometer bias along gravity is observable at rest (the rest is absorbed in the
+  // tilt): its magnitude error.
+  out.state.bias_accel_mps2 = accel_mean - q_w_b.conjugate() * Vec3(0, 0, params_.gravity_mps2);
+  return out;
+}
+
+}  // namespace hvio::imu

@@ -1,0 +1,20 @@
+#include "init/init_params.h"
+
+namespace hvio::init {
+
+const char* initMethodName(InitMethod method) {
+  return method == InitMethod::kHomography ? "homography" : "pnp";
+}
+
+InitParams loadInitParams(const ConfigSection& section) {
+  InitParams p;
+  section.getEnum<InitMethod>(
+      "method", {{"homography", InitMethod::kHomography}, {"pnp", InitMethod::kPnp}}, &p.method);
+  section.get("start_height_m", &p.start_height_m);
+  section.get("min_features", &p.min_features);
+  if (!(p.start_height_m >= 0.0)) throw section.error("start_height_m", "must be >= 0");
+  if (p.min_features < 0) throw section.error("min_features", "must be >= 0");
+  return p;
+}
+
+}  // namespace hvio::init
