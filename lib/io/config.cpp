@@ -35,13 +35,16 @@ void recordOrigins(const YAML::Node& node, const std::string& prefix, const std:
   }
 }
 
-// Deep-merges overlay into base (maps merge key by key; anything else replaces).
+// Deep-merges overlay into base (maps merge key by key; anything else replaces). Nodes are
+// shared, not cloned, so that they keep their line numbers for error messages.
 YAML::Node merge(const YAML::Node& base, const YAML::Node& overlay) {
-  if (!base.IsMap() || !overlay.IsMap()) return YAML::Clone(overlay);
-  YAML::Node out = YAML::Clone(base);
+  if (!base.IsMap() || !overlay.IsMap()) return overlay;
+  YAML::Node out(YAML::NodeType::Map);
+  for (const auto& kv : base) out[kv.first.as<std::string>()] = kv.second;
   for (const auto& kv : overlay) {
     const std::string key = kv.first.as<std::string>();
-    out[key] = out[key] ? merge(out[key], kv.second) : YAML::Clone(kv.second);
+    const YAML::Node existing = base[key];
+    out[key] = existing ? merge(existing, kv.second) : kv.second;
   }
   return out;
 }
@@ -102,7 +105,7 @@ void applyOverride(const std::string& assignment, YAML::Node* tree,
 
 void collectUnused(const YAML::Node& node, const std::string& prefix,
                    const std::set<std::string>& used, std::vector<std::string>* unused) {
-  if (node.IsMap() && node.size() > 0) {
+  if (node.IsMap()) {  // an empty section has no keys to report
     for (const auto& kv : node) {
       collectUnused(kv.second, joinKey(prefix, kv.first.as<std::string>()), used, unused);
     }
@@ -175,6 +178,13 @@ ConfigSection::ConfigSection(YAML::Node node, std::string path,
                              std::shared_ptr<Config::State> state)
     : node_(std::move(node)), path_(std::move(path)), state_(std::move(state)) {}
 
+ConfigSection& ConfigSection::operator=(const ConfigSection& other) {
+  node_.reset(other.node_);  // YAML::Node's own operator= would overwrite the shared tree
+  path_ = other.path_;
+  state_ = other.state_;
+  return *this;
+}
+
 std::string ConfigSection::keyPath(const std::string& key) const { return joinKey(path_, key); }
 
 InputError ConfigSection::error(const std::string& key, const std::string& what) const {
@@ -187,8 +197,9 @@ InputError ConfigSection::error(const std::string& key, const std::string& what)
 }
 
 YAML::Node ConfigSection::lookup(const std::string& key) const {
-  if (!node_ || !node_.IsMap()) return YAML::Node();
-  return node_[key];
+  if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& map = node_;  // const access: a missing key must not be inserted
+  return map[key];
 }
 
 bool ConfigSection::has(const std::string& key) const { return static_cast<bool>(lookup(key)); }
@@ -196,7 +207,7 @@ bool ConfigSection::has(const std::string& key) const { return static_cast<bool>
 ConfigSection ConfigSection::child(const std::string& key) const {
   const YAML::Node node = lookup(key);
   if (node && !node.IsMap()) throw error(key, "expected a section (a map of keys)");
-  return ConfigSection(node ? node : YAML::Node(), keyPath(key), state_);
+  return ConfigSection(node ? node : YAML::Node(YAML::NodeType::Undefined), keyPath(key), state_);
 }
 
 namespace {

@@ -44,6 +44,9 @@ class Config {
 
 class ConfigSection {
  public:
+  ConfigSection(const ConfigSection&) = default;
+  ConfigSection& operator=(const ConfigSection& other);
+
   // Optional keys: if present the value is parsed (type-checked) into *value, otherwise *value
   // keeps its default. Mistyped values throw InputError naming file, line and key.
   void get(const std::string& key, double* value) const;

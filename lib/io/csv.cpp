@@ -68,8 +68,10 @@ int64_t CsvRow::integer(size_t col, const std::string& name) const {
 }
 
 CsvReader::CsvReader(std::string path, char delimiter)
-    : path_(std::move(path)), in_(path_), delimiter_(delimiter) {
-  if (!in_) throw InputError(path_, 0, "", "cannot open file");
+    : path_(std::make_shared<const std::string>(std::move(path))),
+      in_(*path_),
+      delimiter_(delimiter) {
+  if (!in_) throw InputError(*path_, 0, "", "cannot open file");
 }
 
 bool CsvReader::next(CsvRow* row) {
@@ -78,7 +80,7 @@ bool CsvReader::next(CsvRow* row) {
     ++line_;
     const std::string line = trim(raw);
     if (line.empty() || line[0] == '#') continue;
-    row->file_ = &path_;
+    row->file_ = path_;
     row->line_ = line_;
     row->fields_.clear();
     if (delimiter_ == ' ') {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,7 @@ class CsvRow {
 
  private:
   friend class CsvReader;
-  const std::string* file_ = nullptr;
+  std::shared_ptr<const std::string> file_;
   int line_ = 0;
   std::vector<std::string> fields_;
 };
@@ -41,10 +42,10 @@ class CsvReader {
 
   // Reads the next data row, skipping blank and '#' lines. Returns false at the end.
   bool next(CsvRow* row);
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return *path_; }
 
  private:
-  std::string path_;
+  std::shared_ptr<const std::string> path_;
   std::ifstream in_;
   char delimiter_;
   int line_ = 0;

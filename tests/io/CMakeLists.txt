@@ -1,1 +1,3 @@
-
+hvio_add_test(test_io
+  SOURCES test_asl_dataset.cpp test_config.cpp test_csv.cpp test_json.cpp test_sensor_yaml.cpp
+  DEPENDS hvio::io)

@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "io/config.h"
+#include "test_utils.h"
+
+namespace hvio {
+namespace {
+
+enum class Mode { kDynamic, kFixed };
+
+struct Params {
+  double fixed_px = 1.5;
+  int budget = 150;
+  bool enabled = true;
+  std::string name = "x";
+  Mode mode = Mode::kDynamic;
+  std::vector<double> origin = {0.0, 0.0};
+
+  static Params load(const ConfigSection& s) {
+    Params p;
+    s.get("fixed_px", &p.fixed_px);
+    s.get("budget", &p.budget);
+    s.get("enabled", &p.enabled);
+    s.get("name", &p.name);
+    s.getEnum("mode", {{"dynamic", Mode::kDynamic}, {"fixed", Mode::kFixed}}, &p.mode);
+    s.get("origin", &p.origin);
+    return p;
+  }
+};
+
+TEST(Config, DefaultsWhenAbsent) {
+  const Config cfg = Config::fromString("estimator: {}\n", "inline");
+  const Params p = Params::load(cfg.section("estimator.pixel_deviation"));
+  EXPECT_DOUBLE_EQ(p.fixed_px, 1.5);
+  EXPECT_EQ(p.mode, Mode::kDynamic);
+  cfg.checkAllKeysUsed();
+}
+
+TEST(Config, ReadsValuesAndEnums) {
+  const Config cfg = Config::fromString(
+      "a:\n  fixed_px: 2.5\n  budget: 7\n  enabled: false\n  name: hi\n  mode: fixed\n"
+      "  origin: [1, 2.5]\n",
+      "inline");
+  const Params p = Params::load(cfg.section("a"));
+  EXPECT_DOUBLE_EQ(p.fixed_px, 2.5);
+  EXPECT_EQ(p.budget, 7);
+  EXPECT_FALSE(p.enabled);
+  EXPECT_EQ(p.name, "hi");
+  EXPECT_EQ(p.mode, Mode::kFixed);
+  EXPECT_EQ(p.origin, (std::vector<double>{1.0, 2.5}));
+  cfg.checkAllKeysUsed();
+}
+
+TEST(Config, BaseFilesLayerAndOverridesWin) {
+  test::TempDir tmp;
+  test::writeText(tmp / "base.yaml", "a:\n  fixed_px: 2.0\n  budget: 10\n");
+  test::writeText(tmp / "sub/child.yaml", "base: ../base.yaml\na:\n  budget: 20\n");
+  const Config cfg = Config::fromFile(tmp / "sub/child.yaml", {"a.mode=fixed", "a.fixed_px=3"});
+  const Params p = Params::load(cfg.section("a"));
+  EXPECT_DOUBLE_EQ(p.fixed_px, 3.0);
+  EXPECT_EQ(p.budget, 20);
+  EXPECT_EQ(p.mode, Mode::kFixed);
+  cfg.checkAllKeysUsed();
+}
+
+TEST(Config, UnknownKeyIsNamedWithItsFile) {
+  test::TempDir tmp;
+  test::writeText(tmp / "c.yaml", "a:\n  fixed_px: 2.0\n  fixd_px: 3.0\n");
+  const Config cfg = Config::fromFile(tmp / "c.yaml");
+  Params::load(cfg.section("a"));
+  {
+    const InputError e = test::expectInputError([&] { cfg.checkAllKeysUsed(); });
+    EXPECT_EQ(e.field(), "a.fixd_px");
+    EXPECT_EQ(e.file(), tmp / "c.yaml");
+  }
+}
+
+TEST(Config, UnknownOverrideIsNamed) {
+  const Config cfg = Config::fromString("a: {}\n", "inline", {"a.budgett=3"});
+  Params::load(cfg.section("a"));
+  {
+    const InputError e = test::expectInputError([&] { cfg.checkAllKeysUsed(); });
+    EXPECT_EQ(e.field(), "a.budgett");
+    EXPECT_EQ(e.file(), "--set a.budgett=3");
+  }
+}
+
+TEST(Config, MistypedValueNamesKeyAndLine) {
+  test::TempDir tmp;
+  test::writeText(tmp / "c.yaml", "a:\n  fixed_px: 2.0\n  budget: lots\n");
+  const Config cfg = Config::fromFile(tmp / "c.yaml");
+  {
+    const InputError e = test::expectInputError([&] { Params::load(cfg.section("a")); });
+    EXPECT_EQ(e.field(), "a.budget");
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.file(), tmp / "c.yaml");
+  }
+}
+
+TEST(Config, BadEnumListsTheChoices) {
+  const Config cfg = Config::fromString("a:\n  mode: adaptive\n", "inline");
+  {
+    const InputError e = test::expectInputError([&] { Params::load(cfg.section("a")); });
+    EXPECT_NE(std::string(e.what()).find("dynamic|fixed"), std::string::npos);
+  }
+}
+
+TEST(Config, BadOverridesAndFiles) {
+  EXPECT_THROW(Config::fromString("a: {}", "inline", {"novalue"}), InputError);
+  EXPECT_THROW(Config::fromString("a: {}", "inline", {"=3"}), InputError);
+  EXPECT_THROW(Config::fromString("a: 1", "inline", {"a.b=3"}), InputError);
+  EXPECT_THROW(Config::fromString("a: [1,", "inline"), InputError);
+  EXPECT_THROW(Config::fromString("- 1\n- 2\n", "inline"), InputError);
+  EXPECT_THROW(Config::fromFile("/nonexistent/c.yaml"), InputError);
+  test::TempDir tmp;
+  test::writeText(tmp / "c.yaml", "base: missing.yaml\n");
+  EXPECT_THROW(Config::fromFile(tmp / "c.yaml"), InputError);
+  test::writeText(tmp / "loop.yaml", "base: loop.yaml\n");
+  EXPECT_THROW(Config::fromFile(tmp / "loop.yaml"), InputError);
+  const Config cfg = Config::fromString("a: 3\n", "inline");
+  EXPECT_THROW(cfg.section("a"), InputError);  // a value, not a section
+}
+
+}  // namespace
+}  // namespace hvio
