@@ -11,8 +11,8 @@ Vec2 distortRadTan(const Vec4& d, const Vec2& xy, Mat2* J) {
   const double x = xy.x(), y = xy.y();
   const double x2 = x * x, y2 = y * y, xy_ = x * y, r2 = x2 + y2;
   const double radial = 1.0 + k1 * r2 + k2 * r2 * r2;
-  const Vec2 out(x * radial + 2.0 * p1 * xy_ + p2 * (r2 + 2.0 * x2),
-                 y * radial + p1 * (r2 + 2.0 * y2) + 2.0 * p2 * xy_);
+  Vec2 out(x * radial + 2.0 * p1 * xy_ + p2 * (r2 + 2.0 * x2),
+           y * radial + p1 * (r2 + 2.0 * y2) + 2.0 * p2 * xy_);
   if (J) {
     const double d_radial_d_r2 = k1 + 2.0 * k2 * r2;
     (*J)(0, 0) = radial + 2.0 * x2 * d_radial_d_r2 + 2.0 * p1 * y + 6.0 * p2 * x;

@@ -116,8 +116,8 @@ void collectUnused(const YAML::Node& node, const std::string& prefix,
 
 }  // namespace
 
-Config::Config(YAML::Node tree, std::shared_ptr<State> state)
-    : tree_(std::move(tree)), state_(std::move(state)) {}
+Config::Config(const YAML::Node& tree, std::shared_ptr<State> state)
+    : tree_(tree), state_(std::move(state)) {}
 
 Config Config::fromFile(const std::string& path, const std::vector<std::string>& overrides) {
   auto state = std::make_shared<State>();
@@ -174,11 +174,12 @@ std::string Config::dump() const {
   return out.c_str();
 }
 
-ConfigSection::ConfigSection(YAML::Node node, std::string path,
+ConfigSection::ConfigSection(const YAML::Node& node, std::string path,
                              std::shared_ptr<Config::State> state)
-    : node_(std::move(node)), path_(std::move(path)), state_(std::move(state)) {}
+    : node_(node), path_(std::move(path)), state_(std::move(state)) {}
 
 ConfigSection& ConfigSection::operator=(const ConfigSection& other) {
+  if (this == &other) return *this;
   node_.reset(other.node_);  // YAML::Node's own operator= would overwrite the shared tree
   path_ = other.path_;
   state_ = other.state_;

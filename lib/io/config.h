@@ -37,7 +37,7 @@ class Config {
  private:
   friend class ConfigSection;
   struct State;
-  Config(YAML::Node tree, std::shared_ptr<State> state);
+  Config(const YAML::Node& tree, std::shared_ptr<State> state);
   YAML::Node tree_;
   std::shared_ptr<State> state_;
 };
@@ -70,7 +70,7 @@ class ConfigSection {
 
  private:
   friend class Config;
-  ConfigSection(YAML::Node node, std::string path, std::shared_ptr<Config::State> state);
+  ConfigSection(const YAML::Node& node, std::string path, std::shared_ptr<Config::State> state);
   YAML::Node lookup(const std::string& key) const;
 
   YAML::Node node_;
