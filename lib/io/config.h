@@ -37,13 +37,16 @@ class Config {
  private:
   friend class ConfigSection;
   struct State;
-  Config(YAML::Node tree, std::shared_ptr<State> state);
+  Config(const YAML::Node& tree, std::shared_ptr<State> state);
   YAML::Node tree_;
   std::shared_ptr<State> state_;
 };
 
 class ConfigSection {
  public:
+  ConfigSection(const ConfigSection&) = default;
+  ConfigSection& operator=(const ConfigSection& other);
+
   // Optional keys: if present the value is parsed (type-checked) into *value, otherwise *value
   // keeps its default. Mistyped values throw InputError naming file, line and key.
   void get(const std::string& key, double* value) const;
@@ -67,7 +70,7 @@ class ConfigSection {
 
  private:
   friend class Config;
-  ConfigSection(YAML::Node node, std::string path, std::shared_ptr<Config::State> state);
+  ConfigSection(const YAML::Node& node, std::string path, std::shared_ptr<Config::State> state);
   YAML::Node lookup(const std::string& key) const;
 
   YAML::Node node_;
