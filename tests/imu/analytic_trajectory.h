@@ -1,6 +1,8 @@
-// A smooth analytic body trajectory with exact IMU readings, for IMU tests: p_w_b(t) and
-// R_w_b(t) = Exp(phi(t)) are sums of sinusoids (plus a climb), so the angular rate
-// w_b = Jr(phi) phi' and the specific force a_b = R^T (p'' - g_w) are exact.
+// A smooth analytic body trajectory with exact IMU readings, for IMU tests. The body rests at the
+// origin with a constant tilted attitude q_start until t = 0, then p_w_b(t) and
+// R_w_b(t) = R_start Exp(phi(t)) follow sums of (1 - cos) terms and a climb, starting from zero
+// velocity and rate; the angular rate w_b = Jr(phi) phi' and the specific force
+// a_b = R^T (p'' - g_w) are exact.
 #pragma once
 
 #include <cmath>
@@ -19,21 +21,30 @@ class AnalyticTrajectory {
       : g_w_(0, 0, -gravity_mps2), scale_(scale) {}
 
   Vec3 position(double t) const {
-    return scale_ * Vec3(0.8 * std::sin(1.1 * t), 0.5 * std::cos(0.7 * t) - 0.5, 0.3 * t * t);
+    if (t <= 0.0) return Vec3::Zero();
+    return scale_ *
+           Vec3(0.8 * (1.0 - std::cos(1.1 * t)), 0.5 * (1.0 - std::cos(0.7 * t)), 0.3 * t * t);
   }
   Vec3 velocity(double t) const {
-    return scale_ * Vec3(0.88 * std::cos(1.1 * t), -0.35 * std::sin(0.7 * t), 0.6 * t);
+    if (t <= 0.0) return Vec3::Zero();
+    return scale_ * Vec3(0.88 * std::sin(1.1 * t), 0.35 * std::sin(0.7 * t), 0.6 * t);
   }
   Vec3 acceleration(double t) const {
-    return scale_ * Vec3(-0.968 * std::sin(1.1 * t), -0.245 * std::cos(0.7 * t), 0.6);
+    if (t < 0.0) return Vec3::Zero();
+    return scale_ * Vec3(0.968 * std::cos(1.1 * t), 0.245 * std::cos(0.7 * t), 0.6);
   }
   Vec3 rotationVector(double t) const {
-    return scale_ * Vec3(0.3 * std::sin(0.9 * t), 0.2 * std::sin(1.3 * t), 0.4 * t);
+    if (t <= 0.0) return Vec3::Zero();
+    return scale_ *
+           Vec3(0.3 * (1.0 - std::cos(0.9 * t)), 0.2 * (1.0 - std::cos(1.3 * t)), 0.2 * t * t);
   }
   Vec3 rotationVectorRate(double t) const {
-    return scale_ * Vec3(0.27 * std::cos(0.9 * t), 0.26 * std::cos(1.3 * t), 0.4);
+    if (t <= 0.0) return Vec3::Zero();
+    return scale_ * Vec3(0.27 * std::sin(0.9 * t), 0.26 * std::sin(1.3 * t), 0.4 * t);
   }
-  Quat attitude(double t) const { return expQuat(rotationVector(t)); }
+  // Tilted by a few degrees and turned by 0.4 rad about the vertical: the start attitude.
+  static Quat startAttitude() { return expQuat(Vec3(0.05, -0.03, 0.4)); }
+  Quat attitude(double t) const { return startAttitude() * expQuat(rotationVector(t)); }
 
   NavState state(double t, int64_t t_ns) const {
     NavState s;

@@ -10,7 +10,8 @@
 #include "core/lie.h"
 #include "imu/analytic_trajectory.h"
 #include "imu/imu_factor.h"
-#include "imu/numeric_jacobian.h"
+#include "imu/jacobian_error.h"
+#include "test_utils.h"
 
 namespace hvio::imu {
 namespace {
@@ -127,14 +128,18 @@ TEST_F(ImuFactorTest, AnalyticJacobiansMatchNumericAtRandomStates) {
       for (size_t k = 0; k < 9; ++k) out[k] += d[static_cast<int>(k)];
       return out;
     };
-    const auto num_pi = test::numericJacobian<15, 6>(
-        [&](const Vec6& d) { return evaluate(perturbedPose(pi, d), bi, pj, bj); });
-    const auto num_bi = test::numericJacobian<15, 9>(
-        [&](const Vec9& d) { return evaluate(pi, perturbedSpeedBias(bi, d), pj, bj); });
-    const auto num_pj = test::numericJacobian<15, 6>(
-        [&](const Vec6& d) { return evaluate(pi, bi, perturbedPose(pj, d), bj); });
-    const auto num_bj = test::numericJacobian<15, 9>(
-        [&](const Vec9& d) { return evaluate(pi, bi, pj, perturbedSpeedBias(bj, d)); });
+    const auto num_pi = test::numericJacobian(
+        [&](const Vec6& d) { return evaluate(perturbedPose(pi, d), bi, pj, bj); },
+        Vec6::Zero().eval());
+    const auto num_bi = test::numericJacobian(
+        [&](const Vec9& d) { return evaluate(pi, perturbedSpeedBias(bi, d), pj, bj); },
+        Vec9::Zero().eval());
+    const auto num_pj = test::numericJacobian(
+        [&](const Vec6& d) { return evaluate(pi, bi, perturbedPose(pj, d), bj); },
+        Vec6::Zero().eval());
+    const auto num_bj = test::numericJacobian(
+        [&](const Vec9& d) { return evaluate(pi, bi, pj, perturbedSpeedBias(bj, d)); },
+        Vec9::Zero().eval());
     EXPECT_LT(test::relativeError(poseTangent(J.pose_i, pi), num_pi), 1e-6) << "trial " << trial;
     EXPECT_LT(test::relativeError(Eigen::Matrix<double, 15, 9>(J.speed_bias_i), num_bi), 1e-6)
         << "trial " << trial;
@@ -203,11 +208,13 @@ TEST(PoseManifold, MinusInvertsPlusAndJacobiansAreInverse) {
   m.PlusJacobian(x.data(), plus.data());
   m.MinusJacobian(x.data(), minus.data());
   EXPECT_LT((minus * plus - Mat6::Identity()).norm(), 1e-12);
-  const auto plus_numeric = test::numericJacobian<kPoseSize, 6>([&](const Vec6& delta) {
-    PoseBlock out;
-    m.Plus(x.data(), delta.data(), out.data());
-    return Eigen::Map<const Eigen::Matrix<double, kPoseSize, 1>>(out.data()).eval();
-  });
+  const auto plus_numeric = test::numericJacobian(
+      [&](const Vec6& delta) {
+        PoseBlock out;
+        m.Plus(x.data(), delta.data(), out.data());
+        return Eigen::Map<const Eigen::Matrix<double, kPoseSize, 1>>(out.data()).eval();
+      },
+      Vec6::Zero().eval());
   EXPECT_LT(test::relativeError(plus, plus_numeric), 1e-8);
 }
 

@@ -6,8 +6,9 @@
 
 #include "core/lie.h"
 #include "imu/analytic_trajectory.h"
-#include "imu/numeric_jacobian.h"
+#include "imu/jacobian_error.h"
 #include "imu/preintegration.h"
+#include "test_utils.h"
 
 namespace hvio::imu {
 namespace {
@@ -68,7 +69,8 @@ TEST(Preintegration, BiasJacobiansMatchNumericDifferentiation) {
     b.accel_mps2 += d.tail<3>();
     return stackDeltas(atLinearization(integrate(samples, b)), q0);
   };
-  const Eigen::Matrix<double, 9, 6> numeric = test::numericJacobian<9, 6>(deltas_at, 1e-5);
+  const Eigen::Matrix<double, 9, 6> numeric =
+      test::numericJacobian(deltas_at, Vec6::Zero().eval(), 1e-5);
   Eigen::Matrix<double, 9, 6> analytic;
   analytic.topRows<3>() = p.jacobian().block<3, 6>(kP, kBg);
   analytic.middleRows<3>(3) = p.jacobian().block<3, 6>(kR, kBg);

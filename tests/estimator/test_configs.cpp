@@ -1,0 +1,70 @@
+// Every estimator config at configs/ root loads, uses only known keys, and selects what DESIGN
+// §8 says.
+#include <gtest/gtest.h>
+
+#include "estimator/estimator_params.h"
+#include "test_utils.h"
+
+namespace hvio::estimator {
+namespace {
+
+using backend::PixelDeviationMode;
+using init::InitMethod;
+
+EstimatorParams load(const std::string& file, const std::vector<std::string>& overrides = {}) {
+  const Config config = Config::fromFile("configs/" + file, overrides);
+  const EstimatorParams p = loadEstimatorParams(config);
+  config.checkAllKeysUsed();
+  return p;
+}
+
+TEST(EstimatorConfigs, AllLoadWithKnownKeys) {
+  struct Case {
+    const char* file;
+    InitMethod method;
+    PixelDeviationMode mode;
+  };
+  for (const Case& c :
+       {Case{"sim_downward.yaml", InitMethod::kHomography, PixelDeviationMode::kDynamic},
+        Case{"euroc.yaml", InitMethod::kPnp, PixelDeviationMode::kDynamic},
+        Case{"paper.yaml", InitMethod::kHomography, PixelDeviationMode::kDynamic},
+        Case{"baseline.yaml", InitMethod::kPnp, PixelDeviationMode::kFixed},
+        Case{"homography_fixed.yaml", InitMethod::kHomography, PixelDeviationMode::kFixed},
+        Case{"pnp_dynamic.yaml", InitMethod::kPnp, PixelDeviationMode::kDynamic}}) {
+    const EstimatorParams p = load(c.file);
+    EXPECT_EQ(p.init.method, c.method) << c.file;
+    EXPECT_EQ(p.pixel_deviation.mode, c.mode) << c.file;
+    EXPECT_EQ(p.pixel_deviation.fixed_px, 1.5) << c.file;
+  }
+}
+
+TEST(EstimatorConfigs, TheDefaultConfigListsTheDefaults) {
+  EXPECT_EQ(load("sim_downward.yaml").frontend.max_features,
+            frontend::FrontendParams().max_features);
+  const Config empty = Config::fromString("", "empty.yaml");
+  const EstimatorParams d = loadEstimatorParams(empty);
+  const EstimatorParams s = load("sim_downward.yaml");
+  EXPECT_EQ(d.frontend.min_distance_px, s.frontend.min_distance_px);
+  EXPECT_EQ(d.imu.static_duration_s, s.imu.static_duration_s);
+  EXPECT_EQ(d.init.start_height_m, s.init.start_height_m);
+}
+
+TEST(EstimatorConfigs, OverridesAndBadValues) {
+  EXPECT_EQ(load("paper.yaml", {"estimator.pixel_deviation.mode=fixed"}).pixel_deviation.mode,
+            PixelDeviationMode::kFixed);
+  EXPECT_EQ(
+      load("baseline.yaml", {"estimator.pixel_deviation.fixed_px=2.5"}).pixel_deviation.fixed_px,
+      2.5);
+  for (const char* bad :
+       {"estimator.pixel_deviation.fixed_px=0", "estimator.pixel_deviation.mode=sometimes",
+        "estimator.init.method=vins", "estimator.init.min_features=-1",
+        "estimator.imu.static_duration_s=0", "estimator.frontend.max_features=0"}) {
+    EXPECT_FALSE(test::expectInputError([&] { load("paper.yaml", {bad}); }).field().empty()) << bad;
+  }
+  const InputError unknown =
+      test::expectInputError([&] { load("paper.yaml", {"estimator.init.windw=3"}); });
+  EXPECT_EQ(unknown.field(), "estimator.init.windw");
+}
+
+}  // namespace
+}  // namespace hvio::estimator
