@@ -1,0 +1,95 @@
+// Rendering speed of the simulator: one 640x400 stereo pair (both images) per iteration, and
+// PNG encoding of one image at the writer's settings. frames_per_s counts stereo pairs.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "sim/simulate.h"
+
+namespace {
+
+using hvio::SE3;
+using hvio::Vec3;
+using namespace hvio::sim;
+
+struct Setup {
+  SimParams params;
+  hvio::Calibration calib;
+  std::unique_ptr<Scene> scene;
+  explicit Setup(SceneType type) {
+    params.scene = type;
+    calib = makeCalibration(params);
+    scene = makeScene(params);
+  }
+};
+
+void renderPair(benchmark::State& state, SceneType type, double height_m, double speed_mps) {
+  const Setup setup(type);
+  const Illumination illumination(setup.params.illumination, 1);
+  const CameraRenderer left(setup.calib.cam0.model, setup.params.render, 1.0);
+  const CameraRenderer right(setup.calib.cam1.model, setup.params.render, 0.96);
+  const double exposure_s = setup.params.render.exposure_ms * 1e-3;
+  int frame = 0;
+  for (auto _ : state) {
+    for (const auto* cam : {&left, &right}) {
+      const SE3& T_b_c = cam == &left ? setup.calib.cam0.T_b_c : setup.calib.cam1.T_b_c;
+      const Vec3 p_begin(0.05 * frame, 0.0, height_m);
+      const SE3 begin = SE3(hvio::Quat::Identity(), p_begin) * T_b_c;
+      const SE3 end =
+          SE3(hvio::Quat::Identity(), p_begin + Vec3(speed_mps * exposure_s, 0, 0)) * T_b_c;
+      const int n = cam->blurSamples(*setup.scene, begin, end);
+      std::vector<SE3> poses;
+      for (int j = 0; j < n; ++j) {
+        const double a = (j + 0.5) / n;
+        poses.push_back(SE3(begin.quat(), (1 - a) * begin.translation() + a * end.translation()));
+      }
+      benchmark::DoNotOptimize(cam->render(*setup.scene, illumination, poses, 0.05 * frame, frame));
+    }
+    ++frame;
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(frame, benchmark::Counter::kIsRate);
+}
+
+void BM_RenderHelipadHover5m(benchmark::State& state) {
+  renderPair(state, SceneType::kHelipad, 5.0, 0.0);
+}
+void BM_RenderHelipadFlight10m(benchmark::State& state) {
+  renderPair(state, SceneType::kHelipad, 10.0, 8.0);
+}
+void BM_RenderHelipadRest(benchmark::State& state) {
+  renderPair(state, SceneType::kHelipad, 0.18, 0.0);
+}
+void BM_RenderAsphaltFlight10m(benchmark::State& state) {
+  renderPair(state, SceneType::kAsphalt, 10.0, 8.0);
+}
+void BM_RenderLawnHover5m(benchmark::State& state) {
+  renderPair(state, SceneType::kLawn, 5.0, 0.0);
+}
+
+void BM_PngEncode(benchmark::State& state) {
+  const Setup setup(SceneType::kHelipad);
+  const Illumination illumination(setup.params.illumination, 1);
+  const CameraRenderer left(setup.calib.cam0.model, setup.params.render, 1.0);
+  const cv::Mat1b image =
+      left.render(*setup.scene, illumination,
+                  {SE3(hvio::Quat::Identity(), Vec3(0, 0, 5)) * setup.calib.cam0.T_b_c}, 0.0, 1);
+  std::vector<uint8_t> buffer;
+  for (auto _ : state) {
+    cv::imencode(".png", image, buffer);
+    benchmark::DoNotOptimize(buffer.data());
+  }
+}
+
+BENCHMARK(BM_RenderHelipadHover5m)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderHelipadFlight10m)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderHelipadRest)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderAsphaltFlight10m)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderLawnHover5m)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PngEncode)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,155 @@
+#include "sim/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <opencv2/core.hpp>
+
+namespace hvio::sim {
+namespace {
+
+constexpr int kCloudTextureSize = 256;
+constexpr double kMissAlbedo = 0.5;  // a ray that never meets the ground (not in our scenes)
+
+}  // namespace
+
+Illumination::Illumination(const IlluminationParams& params, uint64_t seed)
+    : params_(params),
+      clouds_(spectralNoise(kCloudTextureSize, seed + 11, 8.0, 128.0, 1.0),
+              params.cloud_scale_m / 32.0, 0.2, Vec2::Zero()),
+      // Unit-variance clouds: this threshold leaves about cloud_cover of the ground in shadow
+      // (linear fit of the normal quantile, within 0.03 for covers of 0.2-0.8).
+      threshold_(1.28 * (1.0 - 2.0 * params.cloud_cover)) {
+  std::mt19937_64 rng(seed ^ 0x11111111ull);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
+  phase_[0] = phase(rng);
+  phase_[1] = phase(rng);
+}
+
+double Illumination::gain(double t_s) const {
+  const double w = 2.0 * M_PI / params_.gain_period_s;
+  return 1.0 + params_.gain_drift * (0.7 * std::sin(w * t_s + phase_[0]) +
+                                     0.3 * std::sin(2.7 * w * t_s + phase_[1]));
+}
+
+double Illumination::shadow(double x_m, double y_m, double t_s) const {
+  if (params_.cloud_shadow_depth <= 0.0) return 1.0;
+  const double n =
+      clouds_.sample(x_m - params_.wind_mps.x() * t_s, y_m - params_.wind_mps.y() * t_s, 0.0);
+  // Soft shadow edge: the penumbra of a cloud is wide.
+  const double x = std::clamp((n - threshold_) / 0.4 + 0.5, 0.0, 1.0);
+  return 1.0 - params_.cloud_shadow_depth * x * x * (3.0 - 2.0 * x);
+}
+
+CameraRenderer::CameraRenderer(const CameraModel& model, const CameraRenderParams& params,
+                               double gain)
+    : model_(model), params_(params), gain_(gain) {
+  const int w = model.width(), h = model.height();
+  bearing_c_.resize(static_cast<size_t>(w) * h);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) bearing_c_[v * w + u] = model.unproject(Vec2(u, v)).normalized();
+  }
+  pixel_angle_.resize(bearing_c_.size());
+  vignette_.resize(bearing_c_.size());
+  const double r_corner = std::hypot(0.5 * w, 0.5 * h);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const size_t i = v * w + u;
+      const size_t iu = v * w + (u + 1 < w ? u + 1 : u - 1);
+      const size_t iv = (v + 1 < h ? v + 1 : v - 1) * w + u;
+      const double au = std::acos(std::min(1.0, bearing_c_[i].dot(bearing_c_[iu])));
+      const double av = std::acos(std::min(1.0, bearing_c_[i].dot(bearing_c_[iv])));
+      pixel_angle_[i] = static_cast<float>(std::sqrt(au * av));
+      const double r = std::hypot(u - 0.5 * w, v - 0.5 * h) / r_corner;
+      vignette_[i] = static_cast<float>(1.0 - params.vignetting * r * r);
+    }
+  }
+}
+
+double CameraRenderer::imageMotionPx(const Scene& scene, const SE3& T_w_c_begin,
+                                     const SE3& T_w_c_end) const {
+  const int w = model_.width(), h = model_.height();
+  const SE3 T_end_begin = T_w_c_end.inverse() * T_w_c_begin;
+  double motion_px = 0.0;
+  for (const Vec2& uv : {Vec2(0, 0), Vec2(w - 1, 0), Vec2(0, h - 1), Vec2(w - 1, h - 1),
+                         Vec2(0.5 * (w - 1), 0.5 * (h - 1))}) {
+    const Vec3 d_c = model_.unproject(uv).normalized();
+    double t = 0.0;
+    if (!scene.intersect(T_w_c_begin.translation(), T_w_c_begin.quat() * d_c, 0.0, &t)) continue;
+    Vec2 uv_end;
+    if (model_.project(T_end_begin * (t * d_c), &uv_end)) {
+      motion_px = std::max(motion_px, (uv_end - uv).norm());
+    }
+  }
+  return motion_px;
+}
+
+int CameraRenderer::blurSamples(const Scene& scene, const SE3& T_w_c_begin,
+                                const SE3& T_w_c_end) const {
+  const double motion_px = imageMotionPx(scene, T_w_c_begin, T_w_c_end);
+  const int n = static_cast<int>(std::ceil(motion_px / params_.blur_sample_spacing_px));
+  return std::clamp(n, 1, params_.max_blur_samples);
+}
+
+cv::Mat1b CameraRenderer::render(const Scene& scene, const Illumination& illumination,
+                                 const std::vector<SE3>& T_w_c, double t_s,
+                                 uint64_t noise_seed) const {
+  const int w = model_.width(), h = model_.height();
+  const size_t n = T_w_c.size();
+  std::vector<Mat3> R_w_c(n);
+  std::vector<Vec3> o_w(n);
+  for (size_t s = 0; s < n; ++s) {
+    R_w_c[s] = T_w_c[s].rotation();
+    o_w[s] = T_w_c[s].translation();
+  }
+  // Image motion between samples not covered by discrete poses widens the texture filter.
+  const double spacing_px =
+      n > 1 ? imageMotionPx(scene, T_w_c.front(), T_w_c.back()) / static_cast<double>(n) : 0.0;
+  const double f_px = 0.5 * (model_.fu() + model_.fv());
+  const double aperture_m = params_.aperture_mm * 1e-3;
+  const double inv_focus = params_.focus_m > 0.0 ? 1.0 / params_.focus_m : 0.0;
+  const double dn_scale = 255.0 * params_.brightness * gain_ * illumination.gain(t_s);
+  const size_t mid = n / 2;
+  const bool noisy = params_.read_noise_dn > 0.0 || params_.shot_noise_dn > 0.0;
+  cv::RNG rng(noise_seed);
+  cv::Mat1b image(h, w);
+  for (int v = 0; v < h; ++v) {
+    uint8_t* row = image[v];
+    for (int u = 0; u < w; ++u) {
+      const size_t i = static_cast<size_t>(v) * w + u;
+      const Vec3& d_c = bearing_c_[i];
+      const double pixel_angle = pixel_angle_[i];
+      double sum = 0.0, irradiance = 1.0;
+      for (size_t s = 0; s < n; ++s) {
+        const Vec3 d_w = R_w_c[s] * d_c;
+        double t = 0.0;
+        if (!scene.intersect(o_w[s], d_w, pixel_angle, &t)) {
+          sum += kMissAlbedo;
+          continue;
+        }
+        // Defocus blur circle (thin lens, pixels) at this depth.
+        const double depth = t * d_c.z();
+        const double defocus_px = f_px * aperture_m * std::abs(1.0 / depth - inv_focus);
+        const double filter_px = std::sqrt(1.0 + defocus_px * defocus_px + spacing_px * spacing_px);
+        // Geometric mean of the footprint's axes on the ground (the long one grows as
+        // 1 / cos(incidence)).
+        const double footprint_m =
+            t * pixel_angle * filter_px / std::sqrt(std::max(std::abs(d_w.z()), 1e-3));
+        const Vec3 hit = o_w[s] + t * d_w;
+        sum += scene.albedo(hit.x(), hit.y(), footprint_m);
+        if (s == mid) irradiance = illumination.shadow(hit.x(), hit.y(), t_s);
+      }
+      double dn = dn_scale * vignette_[i] * irradiance * sum / static_cast<double>(n);
+      if (noisy) {
+        const double sigma = std::sqrt(params_.read_noise_dn * params_.read_noise_dn +
+                                       params_.shot_noise_dn * std::max(dn, 0.0));
+        dn += sigma * rng.gaussian(1.0);
+      }
+      row[u] = cv::saturate_cast<uint8_t>(dn);
+    }
+  }
+  return image;
+}
+
+}  // namespace hvio::sim

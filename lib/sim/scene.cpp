@@ -1,0 +1,230 @@
+#include "sim/scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hvio::sim {
+namespace {
+
+// Coverage of the inside of an edge at signed distance d (positive inside) by a box filter of
+// width w: the fraction of the footprint on the inside.
+double edgeCoverage(double d, double w) { return std::clamp(0.5 + d / w, 0.0, 1.0); }
+
+double boxCoverage(double x, double y, double cx, double cy, double half_x, double half_y,
+                   double w) {
+  return edgeCoverage(half_x - std::abs(x - cx), w) * edgeCoverage(half_y - std::abs(y - cy), w);
+}
+
+// Texture layers shared by all scenes: coarse patches (0.12 m texels, 246 m period), mid-scale
+// stains (1.6 cm, 33 m) and fine grain (1 mm, 2 m); rotated differently so that their periods
+// never line up.
+struct Layers {
+  MipTexture coarse, mid, fine;
+  Layers(const SceneParams& params, uint64_t seed, double fine_min_wavelength,
+         double fine_max_wavelength) {
+    const int n = params.texture_size;
+    coarse = MipTexture(spectralNoise(n, seed + 1, 3.0, n / 4.0, 0.8), 0.12, 0.31, Vec2(17, 5));
+    mid = MipTexture(spectralNoise(n, seed + 2, 2.0, 64.0, 0.6), 0.016, -0.57, Vec2(3.1, 7.7));
+    fine = MipTexture(spectralNoise(n, seed + 3, fine_min_wavelength, fine_max_wavelength, 0.5),
+                      0.001, 1.13, Vec2(0.37, 0.81));
+  }
+};
+
+class HelipadScene : public Scene {
+ public:
+  HelipadScene(const SceneParams& params, uint64_t seed) : layers_(params, seed, 2.0, 48.0) {}
+
+  double albedo(double x, double y, double fp) const override {
+    const double lfp = std::log2(fp);
+    const double fine = layers_.fine.sampleLog2(x, y, lfp);
+    const double mid = layers_.mid.sampleLog2(x, y, lfp);
+    const double coarse = layers_.coarse.sampleLog2(x, y, lfp);
+    // Smooth concrete apron: little contrast at any scale (the paper's textureless area).
+    const double concrete = 0.55 + 0.015 * coarse + 0.012 * mid + 0.02 * fine;
+    const double field = 0.32 + 0.10 * coarse + 0.07 * mid + 0.06 * fine;
+    const double on_apron = edgeCoverage(kApronHalfM - std::max(std::abs(x), std::abs(y)), fp);
+    double value = field + on_apron * (concrete - field);
+    if (on_apron > 0.0) {
+      const double paint = paintCoverage(x, y, fp);
+      value += paint * (0.82 * (1.0 + 0.03 * fine) - value);
+    }
+    double target = 0.0;
+    const double coverage = targetCoverage(x, y, fp, &target);
+    return value + coverage * (target - value);
+  }
+
+ private:
+  static constexpr double kApronHalfM = 20.0;
+
+  static double paintCoverage(double x, double y, double w) {
+    // "H" (bars 0.4 m wide, 3 m tall), ring of radius 3.5 m, apron border, taxi line south.
+    double c = boxCoverage(x, y, -0.75, 0.0, 0.2, 1.5, w);
+    c = std::max(c, boxCoverage(x, y, 0.75, 0.0, 0.2, 1.5, w));
+    c = std::max(c, boxCoverage(x, y, 0.0, 0.0, 0.55, 0.2, w));
+    c = std::max(c, edgeCoverage(0.15 - std::abs(std::sqrt(x * x + y * y) - 3.5), w));
+    c = std::max(c, edgeCoverage(0.1 - std::abs(std::max(std::abs(x), std::abs(y)) - 19.5), w));
+    c = std::max(c, boxCoverage(x, y, 0.0, -11.6, 0.075, 7.6, w));
+    return c;
+  }
+
+  Layers layers_;
+};
+
+class AsphaltScene : public Scene {
+ public:
+  AsphaltScene(const SceneParams& params, uint64_t seed) : layers_(params, seed, 2.0, 8.0) {}
+
+  double albedo(double x, double y, double fp) const override {
+    // Aggregate stones (2-8 mm) in dark binder, patches and repairs at larger scales.
+    const double lfp = std::log2(fp);
+    const double value = 0.28 + 0.05 * layers_.coarse.sampleLog2(x, y, lfp) +
+                         0.035 * layers_.mid.sampleLog2(x, y, lfp) +
+                         0.08 * layers_.fine.sampleLog2(x, y, lfp);
+    // Dashed centre line along north at x = 1.5 m: 3 m dashes every 6 m.
+    const double dash_y = y - 6.0 * std::floor(y / 6.0);
+    const double line = edgeCoverage(0.075 - std::abs(x - 1.5), fp) *
+                        edgeCoverage(1.5 - std::abs(dash_y - 1.5), fp);
+    double result = value + line * (0.8 - value);
+    double target = 0.0;
+    const double coverage = targetCoverage(x, y, fp, &target);
+    return result + coverage * (target - result);
+  }
+
+ private:
+  Layers layers_;
+};
+
+class LawnScene : public Scene {
+ public:
+  LawnScene(const SceneParams& params, uint64_t seed)
+      : layers_(params, seed, 2.0, 24.0),
+        // Grass relief: 4 mm texels, clumps of 1.2-24 cm, heights clipped to [0, 0.2] m.
+        height_(shapeHeights(spectralNoise(params.texture_size, seed + 4, 3.0, 60.0, 0.7)), 0.004,
+                0.77, Vec2(0.11, 0.53)) {}
+
+  bool intersect(const Vec3& o, const Vec3& d, double footprint_per_m, double* t) const override {
+    if (d.z() > -1e-6 || o.z() <= 0.0) return false;
+    const double t_top = std::max(0.0, (o.z() - kLawnMaxHeightM) / -d.z());
+    const double t_bottom = o.z() / -d.z();
+    // Level of detail from the range at the top of the grass. The filtered heightfield is
+    // smooth on the scale of its level's texel; steps of two texels only miss grazing hits
+    // on detail finer than the pixel footprint.
+    const double fp = std::max(footprint_per_m * t_top, 1e-6);
+    const double lfp = std::log2(fp);
+    const double step_xy = 2.0 * std::max(fp, height_.texelSize());
+    const double horizontal = (t_bottom - t_top) * std::hypot(d.x(), d.y());
+    const int steps = std::clamp(static_cast<int>(std::ceil(horizontal / step_xy)), 1, 96);
+    const double dt = (t_bottom - t_top) / steps;
+    auto gap = [&](double tt) {
+      return o.z() + tt * d.z() - height_.sampleLog2(o.x() + tt * d.x(), o.y() + tt * d.y(), lfp);
+    };
+    double t0 = t_top, g0 = gap(t0);
+    if (g0 <= 0.0) {
+      *t = t0;
+      return true;
+    }
+    for (int i = 1; i <= steps; ++i) {
+      const double t1 = t_top + i * dt;
+      const double g1 = gap(t1);
+      if (g1 <= 0.0) {
+        // Regula falsi inside the bracket [t0, t1].
+        double a = t0, ga = g0, b = t1, gb = g1;
+        for (int k = 0; k < 2; ++k) {
+          const double m = a + (b - a) * ga / (ga - gb);
+          const double gm = gap(m);
+          if (gm > 0.0) {
+            a = m;
+            ga = gm;
+          } else {
+            b = m;
+            gb = gm;
+          }
+        }
+        *t = a + (b - a) * ga / (ga - gb);
+        return true;
+      }
+      t0 = t1;
+      g0 = g1;
+    }
+    *t = t_bottom;
+    return true;
+  }
+
+  double albedo(double x, double y, double fp) const override {
+    const double lfp = std::log2(fp);
+    const double h = height_.sampleLog2(x, y, lfp);
+    // Lit blade tips are brighter than the shaded ground between them.
+    const double value = 0.22 + 0.05 * layers_.coarse.sampleLog2(x, y, lfp) +
+                         0.05 * layers_.mid.sampleLog2(x, y, lfp) +
+                         0.09 * std::tanh(2.0 * layers_.fine.sampleLog2(x, y, lfp)) +
+                         0.6 * (h - kMeanHeightM);
+    double target = 0.0;
+    const double coverage = targetCoverage(x, y, fp, &target);
+    return value + coverage * (target - value);
+  }
+
+  double supportHeight() const override { return 0.14; }
+
+ private:
+  static constexpr double kMeanHeightM = 0.09;
+
+  static cv::Mat1f shapeHeights(cv::Mat1f noise) {
+    for (int r = 0; r < noise.rows; ++r) {
+      for (int c = 0; c < noise.cols; ++c) {
+        noise(r, c) = static_cast<float>(
+            std::clamp(kMeanHeightM + 0.045 * noise(r, c), 0.0, kLawnMaxHeightM));
+      }
+    }
+    return noise;
+  }
+
+  Layers layers_;
+  MipTexture height_;
+};
+
+}  // namespace
+
+std::unique_ptr<Scene> Scene::create(SceneType type, const SceneParams& params, uint64_t seed) {
+  std::unique_ptr<Scene> scene;
+  switch (type) {
+    case SceneType::kHelipad:
+      scene = std::make_unique<HelipadScene>(params, seed);
+      break;
+    case SceneType::kAsphalt:
+      scene = std::make_unique<AsphaltScene>(params, seed);
+      break;
+    case SceneType::kLawn:
+      scene = std::make_unique<LawnScene>(params, seed);
+      break;
+  }
+  // Surveying targets around the take-off point; their centres are exact saddle corners.
+  scene->targets_ = {{Vec2(2.0, -1.8), 0.6},
+                     {Vec2(-2.2, 2.0), 0.6},
+                     {Vec2(8.0, 6.0), 0.8},
+                     {Vec2(-9.0, -7.0), 0.8},
+                     {Vec2(12.0, -10.0), 0.8}};
+  return scene;
+}
+
+bool Scene::intersect(const Vec3& o_w, const Vec3& d_w, double /*footprint_per_m*/,
+                      double* t) const {
+  if (d_w.z() > -1e-9 || o_w.z() <= 0.0) return false;
+  *t = o_w.z() / -d_w.z();
+  return true;
+}
+
+double Scene::targetCoverage(double x, double y, double w, double* reflectance) const {
+  for (const GroundTarget& target : targets_) {
+    const double dx = x - target.center_w_m.x(), dy = y - target.center_w_m.y();
+    const double half = 0.5 * target.size_m;
+    if (std::abs(dx) > half + w || std::abs(dy) > half + w) continue;
+    // The box-filtered sign pattern is separable, so the filtered saddle stays centred.
+    const double sx = std::clamp(2.0 * dx / w, -1.0, 1.0);
+    const double sy = std::clamp(2.0 * dy / w, -1.0, 1.0);
+    *reflectance = 0.08 + 0.8 * (0.5 + 0.5 * sx * sy);
+    return boxCoverage(dx, dy, 0.0, 0.0, half, half, w);
+  }
+  return 0.0;
+}
+
+}  // namespace hvio::sim
