@@ -1,0 +1,158 @@
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sim/renderer.h"
+#include "sim/simulate.h"
+#include "sim/texture.h"
+#include "sim_fixture.h"
+#include "test_utils.h"
+
+namespace hvio::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Texture, SpectralNoiseIsNormalisedAndPeriodic) {
+  const cv::Mat1f n = spectralNoise(128, 4, 2.0, 32.0, 0.5);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(n, mean, stddev);
+  EXPECT_NEAR(mean[0], 0.0, 1e-4);
+  EXPECT_NEAR(stddev[0], 1.0, 1e-4);
+  // Across the wrap-around the step is like any step between neighbours (no seam).
+  double inside = 0.0, seam = 0.0;
+  for (int r = 0; r < 128; ++r) {
+    inside += std::abs(n(r, 64) - n(r, 63));
+    seam += std::abs(n(r, 0) - n(r, 127));
+  }
+  EXPECT_LT(seam, 1.5 * inside);
+  EXPECT_THROW(spectralNoise(100, 1, 2.0, 8.0, 0.0), std::invalid_argument);
+}
+
+TEST(Texture, MipSamplingAveragesOverTheFootprint) {
+  cv::Mat1f img(64, 64);
+  for (int r = 0; r < 64; ++r) {
+    for (int c = 0; c < 64; ++c) img(r, c) = static_cast<float>((r + c) % 2);  // checkerboard
+  }
+  const MipTexture tex(img, 0.01, 0.0, Vec2::Zero());
+  EXPECT_NEAR(tex.sample(0.035, 0.045, 0.001), img(4, 3), 1e-6);  // texel centre, magnified
+  EXPECT_NEAR(tex.sample(0.035, 0.045, 0.04), 0.5, 1e-6);         // footprint of 4 texels
+  EXPECT_NEAR(tex.sample(0.3, 0.2, 10.0), 0.5, 1e-6);             // beyond the top level
+}
+
+struct RenderSetup {
+  SimParams params;
+  Calibration calib;
+  std::unique_ptr<Scene> scene;
+  RenderSetup() {
+    params.scene_params.texture_size = 512;
+    calib = makeCalibration(params);
+    scene = makeScene(params);
+  }
+};
+
+// Finds the saddle corner at the centre of a ground target near its true projection.
+TEST(Renderer, GroundTargetCornerLandsOnItsProjection) {
+  const RenderSetup setup;
+  const Illumination illumination(setup.params.illumination, 1);
+  const CameraModel& model = setup.calib.cam0.model;
+  const CameraRenderer renderer(model, setup.params.render, 1.0);
+  const GroundTarget& target = setup.scene->targets().front();
+  const Vec3 p_w(target.center_w_m.x(), target.center_w_m.y(), 0.0);
+  struct Case {
+    Vec3 offset_w;  // camera from the target
+    Vec3 rpy;       // camera tilt
+  };
+  // Centre, a tilted view and a corner of the image (strongest distortion).
+  for (const Case& c : {Case{Vec3(0.01, 0.02, 1.5), Vec3(0, 0, 0.3)},
+                        Case{Vec3(0.4, -0.3, 2.0), Vec3(0.2, -0.15, 1.0)},
+                        Case{Vec3(-1.2, 0.7, 2.0), Vec3(0.05, 0.05, -0.4)}}) {
+    const Quat q_w_c(Eigen::AngleAxisd(c.rpy.z(), Vec3::UnitZ()) *
+                     Eigen::AngleAxisd(M_PI + c.rpy.y(), Vec3::UnitX()) *
+                     Eigen::AngleAxisd(c.rpy.x(), Vec3::UnitY()));
+    const SE3 T_w_c(q_w_c, p_w + c.offset_w);
+    Vec2 uv;
+    ASSERT_TRUE(model.project(T_w_c.inverse() * p_w, &uv));
+    ASSERT_TRUE(model.isInImage(uv, 20.0));
+    const cv::Mat1b image = renderer.render(*setup.scene, illumination, {T_w_c}, 0.0, 7);
+    // Start 2 px off so the refinement has to find the corner in the image.
+    std::vector<cv::Point2f> corner = {
+        cv::Point2f(static_cast<float>(uv.x() + 1.5), static_cast<float>(uv.y() - 1.5))};
+    cv::cornerSubPix(image, corner, cv::Size(5, 5), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-4));
+    // The bound: 0.5 px.
+    EXPECT_LT(std::hypot(corner[0].x - uv.x(), corner[0].y - uv.y()), 0.5)
+        << "projection " << uv.transpose() << " found " << corner[0];
+  }
+}
+
+TEST(Renderer, RestingRigSeesLittleStereoOverlapAndBlur) {
+  // Cameras 10 cm above the ground with a 0.1 m baseline: the pair overlaps in well under
+  // two thirds of the image, and defocus removes the fine detail seen from higher up.
+  const RenderSetup setup;
+  const CameraModel& model = setup.calib.cam0.model;
+  const SE3 T_w_b(Quat::Identity(), Vec3(0, 0, 0.18));
+  const SE3 T_w_c0 = T_w_b * setup.calib.cam0.T_b_c, T_w_c1 = T_w_b * setup.calib.cam1.T_b_c;
+  int seen = 0, total = 0;
+  for (int v = 0; v < model.height(); v += 10) {
+    for (int u = 0; u < model.width(); u += 10) {
+      const Vec3 d = T_w_c0.quat() * model.unproject(Vec2(u, v)).normalized();
+      double t = 0.0;
+      ASSERT_TRUE(setup.scene->intersect(T_w_c0.translation(), d, 0.0, &t));
+      Vec2 uv1;
+      ++total;
+      if (setup.calib.cam1.model.project(T_w_c1.inverse() * (T_w_c0.translation() + t * d), &uv1) &&
+          setup.calib.cam1.model.isInImage(uv1)) {
+        ++seen;
+      }
+    }
+  }
+  EXPECT_LT(static_cast<double>(seen) / total, 0.65);
+  EXPECT_GT(seen, 0);
+}
+
+// Runs the simulator for a short sequence and returns the dataset folder.
+void simulateShort(const std::string& dir, const std::vector<std::string>& extra) {
+  std::vector<std::string> overrides = test::smallSimOverrides();
+  overrides.push_back("duration_s=0.6");
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  simulate(test::loadScenario("configs/sim/oblique_takeoff.yaml", overrides), dir);
+}
+
+std::map<std::string, std::string> readTree(const std::string& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) {
+      files[fs::relative(entry.path(), dir).string()] = test::readText(entry.path().string());
+    }
+  }
+  return files;
+}
+
+TEST(Simulate, SameSeedWritesIdenticalFilesAndAnotherSeedDoesNot) {
+  test::TempDir dir;
+  simulateShort(dir / "a", {"seed=5", "duration_s=3.3"});
+  simulateShort(dir / "b", {"seed=5", "duration_s=3.3"});
+  simulateShort(dir / "c", {"seed=6", "duration_s=3.3"});
+  const auto a = readTree(dir / "a"), b = readTree(dir / "b"), c = readTree(dir / "c");
+  EXPECT_EQ(a.size(), 2u * 67u + 9u);  // 67 frames per camera, 5 csv, 4 sensor.yaml
+  EXPECT_TRUE(a == b);
+  const std::string last = "mav0/cam0/data/" + std::to_string(1600000003300000000ll) + ".png";
+  ASSERT_TRUE(a.count(last) && c.count(last));
+  EXPECT_NE(a.at(last), c.at(last));
+  EXPECT_NE(a.at("mav0/imu0/data.csv"), c.at("mav0/imu0/data.csv"));
+}
+
+TEST(Simulate, EveryScenePlaneAndLawnRenders) {
+  for (const char* scene : {"asphalt", "lawn"}) {
+    test::TempDir dir;
+    simulateShort(dir / "ds", {std::string("scene=") + scene, "duration_s=0.1"});
+    EXPECT_TRUE(fs::exists(dir / "ds/mav0/cam1/data/1600000000100000000.png")) << scene;
+  }
+}
+
+}  // namespace
+}  // namespace hvio::sim
