@@ -23,6 +23,11 @@ Mat3 alignedFromTruth(const StaticAlignment& a) {
          test::AnalyticTrajectory::startAttitude().toRotationMatrix().transpose();
 }
 
+// Its yaw part only: comparing in this frame leaves the alignment's tilt error in the drift.
+Mat3 yawOnly(const Mat3& M) {
+  return Eigen::AngleAxisd(std::atan2(M(1, 0), M(0, 0)), Vec3::UnitZ()).toRotationMatrix();
+}
+
 TEST(ImuPropagator, FollowsANoiseFreeTrajectory) {
   const test::AnalyticTrajectory traj;
   const std::vector<ImuSample> s = traj.samples(0.0, 5.0, kRateHz, kT0Ns);
@@ -105,7 +110,7 @@ TEST(ImuOnly, DeadReckoningDriftOverFiveSeconds) {
     const StaticAlignment a = aligner.align();
     ImuPropagator prop(a.state, s.front(), Vec3(0, 0, -9.81));
     for (size_t n = 1; n < s.size(); ++n) prop.propagate(s[n]);
-    const Vec3 truth = alignedFromTruth(a) * traj.position(5.0);
+    const Vec3 truth = yawOnly(alignedFromTruth(a)) * traj.position(5.0);
     const double drift = (prop.state().p_w_b - truth).norm();
     sum_sq += drift * drift;
     worst = std::max(worst, drift);
