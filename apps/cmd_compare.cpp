@@ -1,10 +1,40 @@
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+
 #include "apps/commands.h"
+#include "apps/eval_flags.h"
+#include "eval/compare.h"
 
 namespace hvio::app {
 
 void addCompareCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("compare", "not implemented yet");
-  cmd->callback([] { throw NotImplemented{"compare"}; });
+  CLI::App* cmd = app.add_subcommand(
+      "compare",
+      "run every config on every dataset, evaluate, write compare.md / compare.csv "
+      "with the change against the first config");
+  auto options = std::make_shared<eval::CompareOptions>();
+  cmd->add_option("--dataset", options->datasets, "ASL dataset folder (repeatable)")->required();
+  cmd->add_option("--config", options->configs,
+                  "config file (repeatable; the first is the "
+                  "reference of the relative change)")
+      ->required();
+  cmd->add_option("--out", options->out_dir, "output folder")->required();
+  cmd->add_option("--set", options->overrides, "key=value override for every run (repeatable)");
+  addEvalFlags(cmd, &options->eval);
+  cmd->callback([options] {
+    const eval::CompareResult result = eval::runComparison(*options);
+    std::ifstream table(result.compare_md);
+    std::cout << table.rdbuf() << "\ncompare: " << result.compare_md << "\n         "
+              << result.compare_csv << '\n';
+    for (const std::string& png : result.plots.pngs) std::cout << "plot: " << png << '\n';
+    if (result.failed > 0) {
+      throw std::runtime_error(std::to_string(result.failed) + " of " +
+                               std::to_string(result.rows.size()) +
+                               " runs failed (their rows say why)");
+    }
+  });
 }
 
 }  // namespace hvio::app

@@ -1,0 +1,263 @@
+#include "eval/compare.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <ostream>
+
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
+#include "core/error.h"
+#include "eval/process.h"
+#include "io/atomic_file.h"
+
+namespace hvio::eval {
+namespace fs = std::filesystem;
+namespace {
+
+using Getter = std::optional<double> CompareValues::*;
+
+struct Column {
+  const char* csv_name;
+  const char* md_name;
+  Getter value;
+};
+
+const std::vector<Column>& columns() {
+  static const std::vector<Column> kColumns = {
+      {"init_rmse_x_m", "init RMSE x [m]", &CompareValues::init_rmse_x_m},
+      {"init_rmse_y_m", "init RMSE y [m]", &CompareValues::init_rmse_y_m},
+      {"init_rmse_z_m", "init RMSE z [m]", &CompareValues::init_rmse_z_m},
+      {"ate_rmse_m", "ATE [m]", &CompareValues::ate_rmse_m},
+      {"drift_percent", "drift [%]", &CompareValues::drift_percent},
+      {"max_abs_error_m", "max error [m]", &CompareValues::max_abs_error_m},
+  };
+  return kColumns;
+}
+
+std::string number(const std::optional<double>& v, int decimals, const char* missing) {
+  return v ? fmt::format("{:.{}f}", *v, decimals) : std::string(missing);
+}
+
+std::string percent(const std::optional<double>& v) {
+  return v ? fmt::format("{:+.1f} %", *v) : std::string("n/a");
+}
+
+// CSV field: quoted when it holds a comma, quote or line break.
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string quoted = "\"";
+  for (const char c : s) {
+    if (c == '"') quoted += '"';
+    quoted += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return quoted + "\"";
+}
+
+std::string status(const CompareRow& row) { return row.metrics ? "ok" : "failed"; }
+
+std::string initialized(const CompareRow& row) {
+  if (!row.metrics || !row.metrics->initialized) return "";
+  return *row.metrics->initialized ? "yes" : "no";
+}
+
+// The first config's row of each dataset.
+std::map<std::string, const CompareRow*> baselines(const std::vector<CompareRow>& rows) {
+  std::map<std::string, const CompareRow*> base;
+  if (rows.empty()) return base;
+  for (const CompareRow& r : rows) {
+    if (r.config == rows.front().config && !base.count(r.dataset)) base[r.dataset] = &r;
+  }
+  return base;
+}
+
+std::vector<std::optional<double>> changes(const CompareRow& row, const CompareRow* base) {
+  const CompareValues v = compareValues(row.metrics);
+  const CompareValues b = compareValues(base ? base->metrics : std::nullopt);
+  std::vector<std::optional<double>> out;
+  for (const Column& c : columns()) out.push_back(relativeChangePercent(b.*c.value, v.*c.value));
+  return out;
+}
+
+void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
+  const auto base = baselines(rows);
+  const std::string first = rows.empty() ? "" : rows.front().config;
+  out << "# Comparison\n\n| dataset | config | status | initialized | init time [s] |";
+  for (const Column& c : columns()) out << ' ' << c.md_name << " |";
+  out << " real-time factor |\n|---|---|---|---|---|";
+  for (size_t i = 0; i < columns().size(); ++i) out << "---|";
+  out << "---|\n";
+  for (const CompareRow& r : rows) {
+    const CompareValues v = compareValues(r.metrics);
+    out << "| " << r.dataset << " | " << r.config << " | " << status(r) << " | "
+        << (initialized(r).empty() ? "n/a" : initialized(r)) << " | "
+        << number(r.metrics ? r.metrics->init_time_s : std::nullopt, 2, "n/a") << " |";
+    for (const Column& c : columns()) out << ' ' << number(v.*c.value, 3, "n/a") << " |";
+    out << ' ' << number(r.metrics ? r.metrics->real_time_factor : std::nullopt, 2, "n/a")
+        << " |\n";
+  }
+  out << "\n## Change vs " << first << " (negative: smaller error than " << first << ")\n\n"
+      << "| dataset | config |";
+  for (const Column& c : columns()) out << ' ' << c.md_name << " |";
+  out << "\n|---|---|";
+  for (size_t i = 0; i < columns().size(); ++i) out << "---|";
+  out << '\n';
+  std::vector<std::string> sentences;
+  for (const CompareRow& r : rows) {
+    if (r.config == first) continue;
+    const auto it = base.find(r.dataset);
+    const auto d = changes(r, it == base.end() ? nullptr : it->second);
+    out << "| " << r.dataset << " | " << r.config << " |";
+    for (const auto& c : d) out << ' ' << percent(c) << " |";
+    out << '\n';
+    if (d[0] && d[1] && d[2]) {
+      sentences.push_back(fmt::format(
+          "- {} on {}: init-window RMSE {:+.1f} %, {:+.1f} % and {:+.1f} % in x, y and z vs {}; "
+          "long-term ATE {}",
+          r.config, r.dataset, *d[0], *d[1], *d[2], first, percent(d[3])));
+    }
+  }
+  if (!sentences.empty()) out << '\n';
+  for (const std::string& s : sentences) out << s << '\n';
+  bool any_failed = false;
+  for (const CompareRow& r : rows) {
+    if (r.metrics) continue;
+    if (!any_failed) out << "\n## Failed\n\n";
+    any_failed = true;
+    out << "- " << r.dataset << " / " << r.config << ": " << r.failure << '\n';
+  }
+}
+
+void writeCsv(std::ostream& out, const std::vector<CompareRow>& rows) {
+  const auto base = baselines(rows);
+  out << "dataset,config,status,initialized,init_time_s";
+  for (const Column& c : columns()) out << ',' << c.csv_name;
+  out << ",real_time_factor";
+  for (const Column& c : columns()) out << ",change_" << c.csv_name << "_percent";
+  out << ",run_dir,eval_dir,failure\n";
+  for (const CompareRow& r : rows) {
+    const CompareValues v = compareValues(r.metrics);
+    out << csvField(r.dataset) << ',' << csvField(r.config) << ',' << status(r) << ','
+        << initialized(r) << ','
+        << number(r.metrics ? r.metrics->init_time_s : std::nullopt, 6, "");
+    for (const Column& c : columns()) out << ',' << number(v.*c.value, 6, "");
+    out << ',' << number(r.metrics ? r.metrics->real_time_factor : std::nullopt, 6, "");
+    const auto it = base.find(r.dataset);
+    for (const auto& c : changes(r, it == base.end() ? nullptr : it->second)) {
+      out << ',' << number(c, 3, "");
+    }
+    out << ',' << csvField(r.run_dir) << ',' << csvField(r.eval_dir) << ',' << csvField(r.failure)
+        << '\n';
+  }
+}
+
+std::string shortName(const std::string& path, bool stem) {
+  fs::path p = fs::path(path).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return (stem ? p.stem() : p.filename()).string();
+}
+
+}  // namespace
+
+CompareValues compareValues(const std::optional<Metrics>& metrics) {
+  CompareValues v;
+  if (!metrics) return v;
+  if (metrics->init_window && metrics->init_window->translation_m) {
+    const AxisRmse& t = *metrics->init_window->translation_m;
+    v.init_rmse_x_m = t.x;
+    v.init_rmse_y_m = t.y;
+    v.init_rmse_z_m = t.z;
+  }
+  v.ate_rmse_m = metrics->long_term.ate_m.norm;
+  v.drift_percent = metrics->long_term.drift_percent;
+  v.max_abs_error_m = metrics->long_term.max_abs_error_m.maxCoeff();
+  return v;
+}
+
+std::optional<double> relativeChangePercent(const std::optional<double>& base,
+                                            const std::optional<double>& value) {
+  if (!base || !value || *base == 0.0) return std::nullopt;
+  return 100.0 * (*value - *base) / *base;
+}
+
+void writeComparison(const std::vector<CompareRow>& rows, const std::string& out_dir) {
+  std::vector<CompareRow> sorted = rows;
+  // Group by dataset in first-seen order, keeping the config order within each dataset.
+  std::vector<std::string> order;
+  for (const CompareRow& r : rows) {
+    if (std::find(order.begin(), order.end(), r.dataset) == order.end()) order.push_back(r.dataset);
+  }
+  std::stable_sort(sorted.begin(), sorted.end(), [&](const CompareRow& a, const CompareRow& b) {
+    return std::find(order.begin(), order.end(), a.dataset) <
+           std::find(order.begin(), order.end(), b.dataset);
+  });
+  const fs::path dir(out_dir);
+  writeFileAtomically((dir / "compare.csv").string(),
+                      [&](std::ostream& out) { writeCsv(out, sorted); });
+  writeFileAtomically((dir / "compare.md").string(),
+                      [&](std::ostream& out) { writeMd(out, sorted); });
+}
+
+CompareResult runComparison(const CompareOptions& options) {
+  if (options.datasets.empty())
+    throw InputError("--dataset", 0, "--dataset", "at least one needed");
+  if (options.configs.empty()) throw InputError("--config", 0, "--config", "at least one needed");
+  if (options.out_dir.empty()) throw InputError("--out", 0, "--out", "required");
+  for (const std::string& c : options.configs) {
+    if (!fs::is_regular_file(c)) throw InputError(c, 0, "--config", "config file does not exist");
+  }
+  for (const std::string& d : options.datasets) {
+    if (!fs::is_directory(d)) throw InputError(d, 0, "--dataset", "dataset folder does not exist");
+  }
+  const fs::path out(options.out_dir);
+  std::error_code ec;
+  fs::create_directories(out / "runs", ec);
+  if (ec) throw InputError(options.out_dir, 0, "--out", "cannot create: " + ec.message());
+
+  CompareResult result;
+  const size_t total = options.datasets.size() * options.configs.size();
+  for (const std::string& dataset : options.datasets) {
+    for (const std::string& config : options.configs) {
+      CompareRow row;
+      row.dataset = shortName(dataset, false);
+      row.config = shortName(config, true);
+      row.run_dir = (out / "runs" / (row.dataset + "__" + row.config)).string();
+      // A stale run from an earlier comparison must not be evaluated in place of a failed one.
+      fs::remove_all(row.run_dir, ec);
+      std::vector<std::string> argv = {options.executable, "run",  "--dataset", dataset,
+                                       "--config",         config, "--out",     row.run_dir};
+      for (const std::string& s : options.overrides) argv.insert(argv.end(), {"--set", s});
+      spdlog::info("[{}/{}] run {} on {}", result.rows.size() + 1, total, row.config, row.dataset);
+      const int rc = runProcess(argv);
+      if (rc != 0) {
+        row.failure = fmt::format("hvio run exited with {}", rc);
+      } else {
+        EvalOptions eval = options.eval;
+        eval.dataset_dir = dataset;
+        eval.run_dir = row.run_dir;
+        eval.out_dir = (fs::path(row.run_dir) / "eval").string();
+        try {
+          row.metrics = evaluateRun(eval).metrics;
+          row.eval_dir = eval.out_dir;
+        } catch (const InputError& e) {
+          row.failure = std::string("evaluation failed: ") + e.what();
+        }
+      }
+      if (!row.metrics) {
+        ++result.failed;
+        spdlog::error("{} on {}: {}", row.config, row.dataset, row.failure);
+      }
+      result.rows.push_back(row);
+    }
+  }
+  writeComparison(result.rows, options.out_dir);
+  result.compare_md = (out / "compare.md").string();
+  result.compare_csv = (out / "compare.csv").string();
+  if (options.eval.plots && result.failed < result.rows.size()) {
+    result.plots = plotComparison(options.eval.plot, options.out_dir);
+  }
+  return result;
+}
+
+}  // namespace hvio::eval

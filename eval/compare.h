@@ -1,0 +1,64 @@
+// `hvio compare`: every config on every dataset, each run evaluated, one table with the
+// relative change of each config against the first (paper IV.A: "reduces the RMSE by 38.4 %").
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/evaluate.h"
+
+namespace hvio::eval {
+
+struct CompareRow {
+  std::string dataset;  // short name (folder name)
+  std::string config;   // short name (file stem)
+  std::string run_dir;
+  std::string eval_dir;            // where metrics.json / errors.csv are, empty if failed
+  std::optional<Metrics> metrics;  // null: the run or its evaluation failed
+  std::string failure;             // why it failed
+};
+
+// The numbers of one row that compare reports, in table order.
+struct CompareValues {
+  std::optional<double> init_rmse_x_m;
+  std::optional<double> init_rmse_y_m;
+  std::optional<double> init_rmse_z_m;
+  std::optional<double> ate_rmse_m;
+  std::optional<double> drift_percent;
+  std::optional<double> max_abs_error_m;  // largest of x, y, z
+};
+CompareValues compareValues(const std::optional<Metrics>& metrics);
+
+// 100 (value - base) / base: negative is a reduction. Null if either is null or base is 0.
+std::optional<double> relativeChangePercent(const std::optional<double>& base,
+                                            const std::optional<double>& value);
+
+// Writes out_dir/compare.md and out_dir/compare.csv (atomically). Rows are grouped by dataset;
+// each row's change is against the row of the same dataset whose config is rows' first config.
+void writeComparison(const std::vector<CompareRow>& rows, const std::string& out_dir);
+
+struct CompareOptions {
+  std::vector<std::string> datasets;
+  std::vector<std::string> configs;
+  std::vector<std::string> overrides;  // --set key=value, passed to every run
+  std::string out_dir;
+  std::string executable = "/proc/self/exe";  // the hvio binary that provides `run`
+  EvalOptions eval;  // frame, align, params, plots; its dataset/run/out fields are set per run
+};
+
+struct CompareResult {
+  std::vector<CompareRow> rows;
+  size_t failed = 0;
+  std::string compare_md;
+  std::string compare_csv;
+  PlotResult plots;
+};
+
+// Runs `<executable> run --dataset D --config C --out OUT/runs/<dataset>__<config> [--set ...]`
+// for every pair, evaluates each successful run into its run folder's eval/, then writes the
+// comparison. A failed run (non-zero exit, or an evaluation error) is a row marked failed; the
+// others are still written. Throws InputError only for bad options (no dataset, no config).
+CompareResult runComparison(const CompareOptions& options);
+
+}  // namespace hvio::eval

@@ -1,0 +1,253 @@
+#!/usr/bin/python3
+"""PNG plots of hvio's evaluation outputs (run with Debian's /usr/bin/python3, which has matplotlib).
+
+  plot.py eval OUT_DIR [--run-json RUN_JSON]   # from OUT_DIR/errors.csv and OUT_DIR/metrics.json
+  plot.py compare OUT_DIR                      # from OUT_DIR/compare.csv and each row's eval dir
+
+Figures follow the paper: error vs time with dashed RMSE lines (Fig. 5, 8, 10), box plots of the
+init-window errors per method (Fig. 6), histogram of the homography indicator (Fig. 9).
+"""
+import argparse
+import csv
+import json
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+AXES = {"enu": ("east", "north", "up"), "ned": ("north", "east", "down")}
+COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
+GROUPS = [  # (title, errors.csv columns, metrics.json init_window key, metrics sub-keys, unit)
+    ("translation", ["e_x", "e_y", "e_z"], "rmse_translation_m", ["x", "y", "z"], "m"),
+    ("velocity", ["e_vx", "e_vy", "e_vz"], "rmse_velocity_mps", ["x", "y", "z"], "m/s"),
+    ("Euler angle", ["e_roll", "e_pitch", "e_yaw"], "rmse_euler_deg", ["roll", "pitch", "yaw"],
+     "deg"),
+]
+
+
+def read_errors(path):
+    """errors.csv as a dict of numpy columns (header names without units)."""
+    with open(path) as f:
+        header = f.readline().lstrip("#").strip().split(",")
+    names = [re.sub(r"\s*\[.*\]$", "", h.strip()) for h in header]
+    data = np.genfromtxt(path, delimiter=",", comments="#", ndmin=2)
+    return {name: data[:, i] for i, name in enumerate(names)}
+
+
+def save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print("wrote", path)
+
+
+def label(frame, i):
+    return "%s [m] (%s)" % ("xyz"[i], AXES[frame][i])
+
+
+def shade_init(ax, metrics):
+    window = metrics.get("init_window")
+    if window:
+        ax.axvspan(window["t_start"], window["t_end"], color="0.85", zorder=0,
+                   label="init window")
+
+
+def plot_trajectory(out_dir, e, metrics):
+    frame = metrics["frame"]
+    fig, ax = plt.subplots(figsize=(6, 6))
+    ax.plot(e["p_ref_x"], e["p_ref_y"], "k-", lw=1.5, label="reference (RTK)")
+    ax.plot(e["p_est_x"], e["p_est_y"], "-", color=COLORS[0], lw=1.2,
+            label="estimate (%s aligned)" % metrics["align"])
+    ax.plot(e["p_ref_x"][:1], e["p_ref_y"][:1], "ko", label="start")
+    ax.set_xlabel(label(frame, 0))
+    ax.set_ylabel(label(frame, 1))
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    ax.set_title("Trajectory, top view")
+    save(fig, os.path.join(out_dir, "trajectory_top.png"))
+
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4.5))
+    for ax, i in zip(axs, (0, 1)):
+        c = "xyz"[i]
+        ax.plot(e["p_ref_" + c], e["p_ref_z"], "k-", lw=1.5, label="reference (RTK)")
+        ax.plot(e["p_est_" + c], e["p_est_z"], "-", color=COLORS[0], lw=1.2, label="estimate")
+        ax.set_xlabel(label(frame, i))
+        ax.set_ylabel(label(frame, 2))
+        if frame == "ned":
+            ax.invert_yaxis()
+        ax.grid(True, alpha=0.3)
+    axs[0].legend()
+    fig.suptitle("Trajectory, side views")
+    save(fig, os.path.join(out_dir, "trajectory_side.png"))
+
+
+def plot_position_errors(out_dir, e, metrics):
+    """Fig. 8/10: position error per axis over the run, dashed long-term RMSE."""
+    frame = metrics["frame"]
+    rmse = metrics["long_term"]["ate_rmse_m"]
+    fig, axs = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    for i, ax in enumerate(axs):
+        c = "xyz"[i]
+        shade_init(ax, metrics)
+        ax.plot(e["t"], e["e_" + c], color=COLORS[0], lw=1.0, label="error")
+        ax.axhline(rmse[c], color=COLORS[0], ls="--", lw=1.0, label="RMSE %.3f m" % rmse[c])
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_ylabel("e_%s [m] (%s)" % (c, AXES[frame][i]))
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", fontsize=8)
+    axs[-1].set_xlabel("time from start [s]")
+    fig.suptitle("Position error (%s, %s alignment)" % (frame.upper(), metrics["align"]))
+    save(fig, os.path.join(out_dir, "errors_position.png"))
+
+
+def plot_init_errors(out_dir, e, metrics):
+    """Fig. 5: translation, velocity and Euler errors inside the init window, dashed RMSE."""
+    window = metrics.get("init_window")
+    if not window:
+        return
+    inside = e["in_init_window"] > 0.5
+    groups = [g for g in GROUPS if window.get(g[2])]
+    if not inside.any() or not groups:
+        return
+    fig, axs = plt.subplots(len(groups), 3, figsize=(12, 2.8 * len(groups)), squeeze=False)
+    t = e["t"][inside]
+    for row, (title, cols, key, subkeys, unit) in enumerate(groups):
+        for k in range(3):
+            ax = axs[row][k]
+            r = window[key][subkeys[k]]
+            ax.plot(t, e[cols[k]][inside], color=COLORS[0], lw=1.0)
+            ax.axhline(r, color=COLORS[0], ls="--", lw=1.0, label="RMSE %.3g %s" % (r, unit))
+            ax.axhline(0.0, color="k", lw=0.5)
+            ax.set_title("%s %s" % (title, subkeys[k]), fontsize=10)
+            ax.set_ylabel("[%s]" % unit)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8)
+    for ax in axs[-1]:
+        ax.set_xlabel("time from start [s]")
+    fig.suptitle("Errors in the init window %.2f..%.2f s" % (window["t_start"], window["t_end"]))
+    save(fig, os.path.join(out_dir, "errors_init_window.png"))
+
+
+def plot_indicator(out_dir, run_json):
+    """Fig. 9: per-feature homography reprojection indicator (paper eq. 21)."""
+    if not run_json or not os.path.exists(run_json):
+        return
+    with open(run_json) as f:
+        run = json.load(f)
+    values = (run.get("init") or {}).get("homography_indicator") or []
+    if not values:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.hist(values, bins=min(50, max(10, len(values) // 5)), color=COLORS[0], edgecolor="k")
+    ax.set_xlabel("homography indicator (eq. 21)")
+    ax.set_ylabel("features")
+    ax.set_title("Homography indicator at initialization (%d features)" % len(values))
+    ax.grid(True, alpha=0.3)
+    save(fig, os.path.join(out_dir, "homography_indicator.png"))
+
+
+def cmd_eval(args):
+    with open(os.path.join(args.out_dir, "metrics.json")) as f:
+        metrics = json.load(f)
+    e = read_errors(os.path.join(args.out_dir, "errors.csv"))
+    plot_trajectory(args.out_dir, e, metrics)
+    plot_position_errors(args.out_dir, e, metrics)
+    plot_init_errors(args.out_dir, e, metrics)
+    plot_indicator(args.out_dir, args.run_json)
+
+
+def cmd_compare(args):
+    with open(os.path.join(args.out_dir, "compare.csv")) as f:
+        rows = [r for r in csv.DictReader(f) if r["status"] == "ok" and r["eval_dir"]]
+    datasets = []
+    for r in rows:
+        if r["dataset"] not in datasets:
+            datasets.append(r["dataset"])
+    for d in datasets:
+        runs = []
+        for r in (r for r in rows if r["dataset"] == d):
+            with open(os.path.join(r["eval_dir"], "metrics.json")) as f:
+                runs.append((r["config"], read_errors(os.path.join(r["eval_dir"], "errors.csv")),
+                             json.load(f)))
+        plot_boxes(args.out_dir, d, runs)
+        plot_overlay(args.out_dir, d, runs)
+
+
+def plot_boxes(out_dir, dataset, runs):
+    """Fig. 6: init-window error distributions per component, one box per config."""
+    groups = []
+    for g in GROUPS:
+        per_run = []
+        for name, e, m in runs:
+            inside = e["in_init_window"] > 0.5
+            cols = [e[c][inside] for c in g[1]]
+            cols = [c[np.isfinite(c)] for c in cols]
+            per_run.append((name, cols))
+        if any(len(c) for _, cols in per_run for c in cols):
+            groups.append((g, per_run))
+    if not groups:
+        return
+    fig, axs = plt.subplots(1, len(groups), figsize=(5 * len(groups), 4.5), squeeze=False)
+    n = len(runs)
+    width = 0.8 / n
+    for ax, ((title, _, _, subkeys, unit), per_run) in zip(axs[0], groups):
+        for j, (name, cols) in enumerate(per_run):
+            pos = [k + (j - (n - 1) / 2) * width for k in range(3)]
+            bp = ax.boxplot(cols, positions=pos, widths=width * 0.9, patch_artist=True,
+                            showfliers=True, flierprops={"markersize": 2})
+            for box in bp["boxes"]:
+                box.set_facecolor(COLORS[j % len(COLORS)])
+                box.set_alpha(0.6)
+            ax.plot([], [], "s", color=COLORS[j % len(COLORS)], alpha=0.6, label=name)
+        ax.set_xticks(range(3))
+        ax.set_xticklabels(subkeys)
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_title("%s error [%s]" % (title, unit))
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("Init-window errors on %s" % dataset)
+    save(fig, os.path.join(out_dir, "init_boxplots_%s.png" % dataset))
+
+
+def plot_overlay(out_dir, dataset, runs):
+    """Fig. 10: position error per axis over time, one line per config, dashed RMSE."""
+    frame = runs[0][2]["frame"]
+    fig, axs = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    for i, ax in enumerate(axs):
+        c = "xyz"[i]
+        for j, (name, e, m) in enumerate(runs):
+            color = COLORS[j % len(COLORS)]
+            r = m["long_term"]["ate_rmse_m"][c]
+            ax.plot(e["t"], e["e_" + c], color=color, lw=1.0, label=name)
+            ax.axhline(r, color=color, ls="--", lw=1.0, label="%s RMSE %.3f m" % (name, r))
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_ylabel("e_%s [m] (%s)" % (c, AXES[frame][i]))
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", fontsize=7, ncol=2)
+    axs[-1].set_xlabel("time from start [s]")
+    fig.suptitle("Position error on %s" % dataset)
+    save(fig, os.path.join(out_dir, "errors_position_%s.png" % dataset))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("eval")
+    p.add_argument("out_dir")
+    p.add_argument("--run-json", default="")
+    p = sub.add_parser("compare")
+    p.add_argument("out_dir")
+    args = parser.parse_args()
+    {"eval": cmd_eval, "compare": cmd_compare}[args.command](args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

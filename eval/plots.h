@@ -1,0 +1,28 @@
+// PNG plots drawn by eval/plot.py (matplotlib, Agg) from the files the evaluator wrote. Plots are
+// optional: a missing interpreter, matplotlib or script is a warning, never an error.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hvio::eval {
+
+struct PlotOptions {
+  // Debian's interpreter: the python3 first on PATH here does not see python3-matplotlib.
+  std::string python = "/usr/bin/python3";
+  std::string script = HVIO_PLOT_SCRIPT;  // eval/plot.py of the source tree
+};
+
+struct PlotResult {
+  std::vector<std::string> pngs;  // written files, sorted
+  std::string warning;            // why there are no plots, empty on success
+};
+
+// `plot.py eval OUT_DIR [--run-json RUN_JSON]`: trajectory views, error vs time, init-window
+// errors and the homography indicator histogram (when run.json has it).
+PlotResult plotEvaluation(const PlotOptions& options, const std::string& out_dir,
+                          const std::string& run_json);
+// `plot.py compare OUT_DIR`: init-window box plots per config and error vs time per dataset.
+PlotResult plotComparison(const PlotOptions& options, const std::string& out_dir);
+
+}  // namespace hvio::eval

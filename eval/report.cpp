@@ -1,0 +1,217 @@
+#include "eval/report.h"
+
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "core/time.h"
+#include "io/atomic_file.h"
+#include "io/json.h"
+
+namespace hvio::eval {
+namespace {
+
+Json axisJson(const std::optional<AxisRmse>& r) {
+  if (!r) return Json();
+  Json j = Json::object();
+  j["x"] = r->x;
+  j["y"] = r->y;
+  j["z"] = r->z;
+  j["norm"] = r->norm;
+  return j;
+}
+
+Json vecJson(const Vec3& v, const char* a, const char* b, const char* c) {
+  Json j = Json::object();
+  j[a] = v.x();
+  j[b] = v.y();
+  j[c] = v.z();
+  return j;
+}
+
+Json optionalVecJson(const std::optional<Vec3>& v, const char* a, const char* b, const char* c) {
+  return v ? vecJson(*v, a, b, c) : Json();
+}
+
+template <typename T>
+Json optionalJson(const std::optional<T>& v) {
+  return v ? Json(*v) : Json();
+}
+
+void writeVec(std::ostream& out, const std::optional<Vec3>& v) {
+  for (int i = 0; i < 3; ++i) {
+    out << ',';
+    if (v) {
+      out << (*v)(i);
+    } else {
+      out << "nan";
+    }
+  }
+}
+
+std::string cell(const std::optional<double>& v, int decimals) {
+  return v ? fmt::format("{:.{}f}", *v, decimals) : "n/a";
+}
+
+std::string axisCells(const std::optional<AxisRmse>& r, int decimals) {
+  if (!r) return "n/a | n/a | n/a | n/a";
+  return fmt::format("{:.{}f} | {:.{}f} | {:.{}f} | {:.{}f}", r->x, decimals, r->y, decimals, r->z,
+                     decimals, r->norm, decimals);
+}
+
+std::string frameAxes(EvalFrame frame) {
+  return frame == EvalFrame::kNed ? "x north, y east, z down" : "x east, y north, z up";
+}
+
+}  // namespace
+
+void writeErrorsCsv(const std::string& path, const std::vector<ErrorRow>& rows) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out << "#t [s],timestamp [ns],in_init_window,p_ref_x [m],p_ref_y [m],p_ref_z [m],p_est_x [m],"
+           "p_est_y [m],p_est_z [m],e_x [m],e_y [m],e_z [m],e_norm [m],e_vx [m s^-1],"
+           "e_vy [m s^-1],e_vz [m s^-1],e_roll [deg],e_pitch [deg],e_yaw [deg]\n";
+    out << std::setprecision(9);
+    for (const ErrorRow& r : rows) {
+      out << std::fixed << std::setprecision(9) << r.t_s << std::defaultfloat << ',' << r.t_ns
+          << ',' << (r.in_init_window ? 1 : 0);
+      writeVec(out, r.p_ref);
+      writeVec(out, r.p_est);
+      writeVec(out, r.e_p);
+      out << ',' << r.e_p.norm();
+      writeVec(out, r.e_v);
+      writeVec(out, r.e_euler_deg);
+      out << '\n';
+    }
+  });
+}
+
+void writeTableMd(const std::string& path, const Metrics& m, const ReportContext& c) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    const LongTermMetrics& lt = m.long_term;
+    out << "# Evaluation\n\n";
+    out << "- estimate: `" << c.estimate << "`\n";
+    out << "- reference: `" << c.reference << "`";
+    if (!c.attitude_reference.empty() && c.attitude_reference != c.reference) {
+      out << ", attitude and velocity: `" << c.attitude_reference << "`";
+    }
+    out << "\n";
+    out << fmt::format("- frame: {} ({}), align: {} (fitted on {}, {:.2f}..{:.2f} s, {} poses)\n\n",
+                       toString(m.frame), frameAxes(m.frame), toString(m.align), c.fit_window,
+                       c.fit_t_start_s, c.fit_t_end_s, c.fit_pairs);
+    out << "| RMSE | x | y | z | norm |\n|---|---|---|---|---|\n";
+    if (m.init_window) {
+      const WindowMetrics& w = *m.init_window;
+      out << fmt::format("| init window {:.2f}..{:.2f} s, translation [m] | {} |\n", w.t_start_s,
+                         w.t_end_s, axisCells(w.translation_m, 3));
+      out << "| init window, velocity [m/s] | " << axisCells(w.velocity_mps, 3) << " |\n";
+    } else {
+      out << "| init window | n/a | n/a | n/a | n/a |\n";
+    }
+    out << "| long term, translation (ATE) [m] | " << axisCells(lt.ate_m, 3) << " |\n";
+    out << fmt::format("| long term, max abs error [m] | {:.3f} | {:.3f} | {:.3f} | |\n\n",
+                       lt.max_abs_error_m.x(), lt.max_abs_error_m.y(), lt.max_abs_error_m.z());
+    out << "| init window RMSE [deg] | roll | pitch | yaw |\n|---|---|---|---|\n";
+    const std::optional<Vec3> euler =
+        m.init_window ? m.init_window->euler_deg : std::optional<Vec3>();
+    out << "| Euler angles (NED) | "
+        << (euler ? fmt::format("{:.3f} | {:.3f} | {:.3f}", euler->x(), euler->y(), euler->z())
+                  : std::string("n/a | n/a | n/a"))
+        << " |\n\n";
+    out << "| duration [s] | distance [m] | final drift [m] | drift [% of distance] | initialized "
+           "| init time [s] |\n|---|---|---|---|---|---|\n";
+    out << fmt::format("| {:.1f} | {:.2f} | {:.3f} | {} | {} | {} |\n\n", lt.duration_s,
+                       lt.distance_m, lt.final_drift_m, cell(lt.drift_percent, 2),
+                       m.initialized ? (*m.initialized ? "yes" : "no") : "n/a",
+                       cell(m.init_time_s, 2));
+    if (!lt.rpe.empty()) {
+      out << "| RPE segment [m] | pairs | translation RMSE [m] | rotation RMSE [deg] |\n"
+             "|---|---|---|---|\n";
+      for (const RpeSegment& r : lt.rpe) {
+        out << fmt::format("| {:g} | {} | {:.3f} | {} |\n", r.segment_m, r.pairs, r.trans_rmse_m,
+                           cell(r.rot_rmse_deg, 3));
+      }
+    }
+  });
+}
+
+void writeMetricsJson(const std::string& path, const Metrics& m, const ReportContext& c) {
+  Json j = Json::object();
+  j["frame"] = toString(m.frame);
+  j["align"] = toString(m.align);
+  if (m.init_window) {
+    const WindowMetrics& w = *m.init_window;
+    Json& iw = j["init_window"];
+    iw["t_start"] = w.t_start_s;
+    iw["t_end"] = w.t_end_s;
+    iw["rmse_translation_m"] = axisJson(w.translation_m);
+    iw["rmse_velocity_mps"] = axisJson(w.velocity_mps);
+    iw["rmse_euler_deg"] = optionalVecJson(w.euler_deg, "roll", "pitch", "yaw");
+    iw["samples"] = w.samples;
+  } else {
+    j["init_window"] = Json();
+  }
+  const LongTermMetrics& lt = m.long_term;
+  Json& l = j["long_term"];
+  l["duration_s"] = lt.duration_s;
+  l["distance_m"] = lt.distance_m;
+  l["ate_rmse_m"] = axisJson(lt.ate_m);
+  l["max_abs_error_m"] = vecJson(lt.max_abs_error_m, "x", "y", "z");
+  l["final_drift_m"] = lt.final_drift_m;
+  l["drift_percent_of_distance"] = lt.drift_percent;
+  Json& rpe = l["rpe"];
+  rpe = Json::array();
+  for (const RpeSegment& r : lt.rpe) {
+    Json s = Json::object();
+    s["segment_m"] = r.segment_m;
+    s["trans_rmse_m"] = r.trans_rmse_m;
+    s["rot_rmse_deg"] = r.rot_rmse_deg;
+    s["pairs"] = r.pairs;
+    rpe.push(s);
+  }
+  l["t_start"] = lt.t_start_s;
+  l["t_end"] = lt.t_end_s;
+  j["initialized"] = optionalJson(m.initialized);
+  j["init_time_s"] = m.init_time_s;
+  j["init_method"] = optionalJson(m.init_method);
+  j["real_time_factor"] = m.real_time_factor;
+
+  Json& ref = j["reference"];
+  ref["positions"] = c.reference;
+  ref["attitude_velocity"] = c.attitude_reference.empty() ? Json() : Json(c.attitude_reference);
+  ref["rtk_rows"] = optionalJson(c.rtk_rows);
+  ref["rtk_rows_skipped_not_fixed"] = optionalJson(c.rtk_rows_not_fixed);
+  ref["origin"] = optionalVecJson(c.origin_lla, "latitude_deg", "longitude_deg", "altitude_m");
+  ref["lever_arm_b_m"] = vecJson(c.p_b_point, "x", "y", "z");
+  ref["groundtruth_offset_enu_m"] = optionalVecJson(c.groundtruth_offset_m, "x", "y", "z");
+  Json& est = j["estimate"];
+  est["file"] = c.estimate;
+  est["format"] = c.estimate_format;
+  est["time_unit"] = c.estimate_time_unit;
+  est["t0_ns"] = c.t0_ns;
+  Json& as = j["association"];
+  as["max_gap_s"] = c.max_gap_s;
+  as["estimate_rows"] = c.estimate_rows;
+  as["associated_rows"] = c.associated_rows;
+  as["rows_outside_reference"] = c.rows_outside_reference;
+  as["rows_in_reference_gaps"] = c.rows_in_gaps;
+  Json& al = j["alignment"];
+  al["fit_window"] = c.fit_window;
+  al["fit_t_start"] = c.fit_t_start_s;
+  al["fit_t_end"] = c.fit_t_end_s;
+  al["fit_poses"] = c.fit_pairs;
+  al["yaw_from"] = c.yaw_from.empty() ? Json() : Json(c.yaw_from);
+  al["scale"] = c.alignment.scale;
+  Json& rot = al["rotation_enu_from_estimate"];
+  rot = Json::array();
+  for (int r = 0; r < 3; ++r) {
+    Json row = Json::array();
+    for (int k = 0; k < 3; ++k) row.push(c.alignment.R(r, k));
+    rot.push(row);
+  }
+  al["translation_enu_m"] = vecJson(c.alignment.t, "x", "y", "z");
+  writeFileAtomically(path, [&](std::ostream& out) { out << j.dump() << '\n'; });
+}
+
+}  // namespace hvio::eval
