@@ -206,7 +206,8 @@ double yawOf(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 Fit fitAlignment(const EvalOptions& options, const Reference& ref, const Association& a,
                  const std::optional<std::pair<int64_t, int64_t>>& window,
-                 const std::string& estimate_path) {
+                 const std::string& window_source, const std::string& estimate_path,
+                 int64_t t0_ns) {
   Fit fit;
   fit.window_source = "whole_run";
   fit.t_start_ns = a.pairs.front().t_ns;
@@ -232,6 +233,13 @@ Fit fitAlignment(const EvalOptions& options, const Reference& ref, const Associa
     used.push_back(&p);
   }
   fit.pairs = src.size();
+  if (options.align == AlignMethod::kPosYaw && window && src.empty()) {
+    throw InputError(window_source, 0, "init window",
+                     fmt::format("no associated estimate rows in it (they span {:.3f}..{:.3f} s "
+                                 "from the start)",
+                                 nsToSeconds(a.pairs.front().t_ns - t0_ns),
+                                 nsToSeconds(a.pairs.back().t_ns - t0_ns)));
+  }
   const size_t needed = options.align == AlignMethod::kPosYaw ? 1 : 3;
   if (options.align != AlignMethod::kNone && src.size() < needed) {
     throw InputError(estimate_path, 0, "--align",
@@ -450,7 +458,10 @@ EvalResult evaluateRun(const EvalOptions& options) {
         a.gap + a.outside, est.size(), a.outside, a.gap, options.params.max_gap_s);
   }
   const auto window = initWindowNs(options, in.run, t0_ns);
-  const Fit fit = fitAlignment(options, in.reference, a, window, in.estimate.path);
+  const std::string window_source =
+      options.init_window ? "--init-window" : (in.run ? in.run->path : in.estimate.path);
+  const Fit fit =
+      fitAlignment(options, in.reference, a, window, window_source, in.estimate.path, t0_ns);
   const std::vector<ErrorRow> rows =
       errorRows(a, in.reference, fit.T_E_w, options.frame, t0_ns, window);
 
@@ -459,8 +470,6 @@ EvalResult evaluateRun(const EvalOptions& options) {
   m.frame = options.frame;
   m.align = options.align;
   if (window) m.init_window = windowMetrics(rows, window->first, window->second, t0_ns);
-  const std::string window_source =
-      options.init_window ? "--init-window" : (in.run ? in.run->path : in.estimate.path);
   m.long_term =
       longTermMetrics(rows, window ? window->first : t0_ns, options.params, window_source);
   addRunInfo(&m, in.run, t0_ns);

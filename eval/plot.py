@@ -96,7 +96,7 @@ def plot_position_errors(out_dir, e, metrics):
         c = "xyz"[i]
         shade_init(ax, metrics)
         ax.plot(e["t"], e["e_" + c], color=COLORS[0], lw=1.0, label="error")
-        ax.axhline(rmse[c], color=COLORS[0], ls="--", lw=1.0, label="RMSE %.3f m" % rmse[c])
+        ax.axhline(rmse[c], color=COLORS[0], ls="--", lw=1.0, label="RMSE %.3g m" % rmse[c])
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_ylabel("e_%s [m] (%s)" % (c, AXES[frame][i]))
         ax.grid(True, alpha=0.3)
@@ -225,7 +225,7 @@ def plot_overlay(out_dir, dataset, runs):
             color = COLORS[j % len(COLORS)]
             r = m["long_term"]["ate_rmse_m"][c]
             ax.plot(e["t"], e["e_" + c], color=color, lw=1.0, label=name)
-            ax.axhline(r, color=color, ls="--", lw=1.0, label="%s RMSE %.3f m" % (name, r))
+            ax.axhline(r, color=color, ls="--", lw=1.0, label="%s RMSE %.3g m" % (name, r))
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_ylabel("e_%s [m] (%s)" % (c, AXES[frame][i]))
         ax.grid(True, alpha=0.3)

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
@@ -97,5 +99,324 @@ TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
   EXPECT_TRUE(fs::exists(r.errors_csv));
   EXPECT_TRUE(fs::exists(r.table_md));
 }
+
+YAML::Node readMetrics(const EvalResult& r) { return YAML::LoadFile(r.metrics_json); }
+
+TEST(Evaluate, NedReexpressesTheSameErrors) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  EvalOptions o = datasetOptions(dir);
+  const Metrics enu = evaluateRun(o).metrics;
+  o.frame = EvalFrame::kNed;
+  const EvalResult r = evaluateRun(o);
+  const Metrics& ned = r.metrics;
+  EXPECT_NEAR(ned.long_term.ate_m.x, enu.long_term.ate_m.y, 1e-12);  // north
+  EXPECT_NEAR(ned.long_term.ate_m.y, enu.long_term.ate_m.x, 1e-12);  // east
+  EXPECT_NEAR(ned.long_term.ate_m.z, enu.long_term.ate_m.z, 1e-12);  // down = -up
+  EXPECT_NEAR(ned.long_term.ate_m.norm, enu.long_term.ate_m.norm, 1e-12);
+  EXPECT_EQ(readMetrics(r)["frame"].as<std::string>(), "ned");
+  // The drift is -0.01 m/s up: +0.01 m/s down in the last errors.csv row.
+  std::ifstream csv(r.errors_csv);
+  std::string line;
+  std::string last;
+  while (std::getline(csv, line)) last = line;
+  std::vector<double> v;
+  std::stringstream ss(last);
+  for (std::string f; std::getline(ss, f, ',');) v.push_back(std::stod(f));
+  EXPECT_NEAR(v[11], 0.01 * (29.5 - test::kWindowEndS), kInterpTolM);  // e_z
+  EXPECT_NEAR(v[10], 0.02 * (29.5 - test::kWindowEndS), kInterpTolM);  // e_y (east)
+}
+
+TEST(Evaluate, WithoutGroundTruthVelocityAndAttitudeAreNullNotZero) {
+  const std::string dir = testDir();
+  FixtureOptions f;
+  f.groundtruth = false;
+  test::writeFixture(dir, f);
+  const EvalResult r = evaluateRun(datasetOptions(dir));
+  ASSERT_TRUE(r.metrics.init_window);
+  EXPECT_FALSE(r.metrics.init_window->velocity_mps);
+  EXPECT_FALSE(r.metrics.init_window->euler_deg);
+  EXPECT_LT(r.metrics.init_window->translation_m->norm, kInterpTolM);
+  const YAML::Node j = readMetrics(r);
+  EXPECT_TRUE(j["init_window"]["rmse_velocity_mps"].IsNull());
+  EXPECT_TRUE(j["init_window"]["rmse_euler_deg"].IsNull());
+  EXPECT_TRUE(j["init_window"]["rmse_translation_m"].IsMap());
+  EXPECT_TRUE(j["long_term"]["rpe"][0]["rot_rmse_deg"].IsNull());
+}
+
+TEST(Evaluate, GroundTruthAloneIsTheReferenceLikeEuroc) {
+  const std::string dir = testDir();
+  FixtureOptions f;
+  f.rtk = false;
+  test::writeFixture(dir, f);
+  const EvalResult r = evaluateRun(datasetOptions(dir));
+  const Expected e = expectedDrift(test::kWindowStartS);
+  // Ground truth holds every estimate time: no interpolation error at all.
+  EXPECT_NEAR(r.metrics.long_term.final_drift_m, e.final_error.norm(), 1e-6);
+  EXPECT_LT(r.metrics.init_window->translation_m->norm, 1e-6);
+  EXPECT_TRUE(readMetrics(r)["reference"]["rtk_rows"].IsNull());
+}
+
+TEST(Evaluate, NotFixedRtkRowsAreSkippedCountedAndMakeAGap) {
+  const std::string dir = testDir();
+  FixtureOptions f;
+  f.float_from_s = 12.0;  // fixes 12.0 .. 13.0 s are float: 11.9 -> 13.1 is a 1.2 s gap
+  f.float_to_s = 13.05;
+  test::writeFixture(dir, f);
+  const EvalResult r = evaluateRun(datasetOptions(dir));
+  const YAML::Node j = readMetrics(r);
+  EXPECT_EQ(j["reference"]["rtk_rows"].as<int>(), 301);
+  EXPECT_EQ(j["reference"]["rtk_rows_skipped_not_fixed"].as<int>(), 11);
+  // Estimate rows at 20 Hz strictly inside (11.9, 13.1) s: 11.95 .. 13.05, 23 rows.
+  EXPECT_EQ(j["association"]["rows_in_reference_gaps"].as<int>(), 23);
+  EXPECT_EQ(j["association"]["associated_rows"].as<int>(), 581 - 23);
+  std::ifstream csv(r.errors_csv);
+  std::string line;
+  while (std::getline(csv, line)) {
+    if (line[0] == '#') continue;
+    const double t = std::stod(line.substr(0, line.find(','))) + 0.5;
+    EXPECT_FALSE(t > 11.9 + 1e-6 && t < 13.1 - 1e-6) << "row inside the gap at " << t;
+  }
+}
+
+TEST(Evaluate, WithoutRunJsonPosYawUsesTheFirstSecondsAndSaysSo) {
+  const std::string dir = testDir();
+  FixtureOptions f;
+  f.run_json = false;
+  test::writeFixture(dir, f);
+  const EvalResult r = evaluateRun(datasetOptions(dir));
+  EXPECT_FALSE(r.metrics.init_window);
+  EXPECT_FALSE(r.metrics.initialized);
+  const YAML::Node j = readMetrics(r);
+  EXPECT_TRUE(j["init_window"].IsNull());
+  EXPECT_TRUE(j["initialized"].IsNull());
+  EXPECT_EQ(j["alignment"]["fit_window"].as<std::string>(), "first_10s");
+  // Fitted on 0.5..10.5 s where the drift grows from 7 s: a linear fit absorbs part of it, so
+  // only check the fit used 10 s of 20 Hz rows (201).
+  EXPECT_EQ(j["alignment"]["fit_poses"].as<int>(), 201);
+}
+
+TEST(Evaluate, InitWindowOptionOverridesAndIsSecondsFromTheStart) {
+  const std::string dir = testDir();
+  FixtureOptions f;
+  f.run_json = false;
+  test::writeFixture(dir, f);
+  EvalOptions o = datasetOptions(dir);
+  o.init_window = parseTimeWindow("4.5:6.5", "--init-window");  // = run.json's window
+  const Metrics m = evaluateRun(o).metrics;
+  ASSERT_TRUE(m.init_window);
+  EXPECT_EQ(m.init_window->samples, 41u);
+  EXPECT_LT(m.init_window->translation_m->norm, kInterpTolM);
+  const Expected e = expectedDrift(test::kWindowStartS);
+  EXPECT_NEAR(m.long_term.final_drift_m, e.final_error.norm(), kInterpTolM);
+}
+
+TEST(Evaluate, PosYawTakesYawFromReferenceAttitudeWhenPositionsBarelyMove) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  EvalOptions o = datasetOptions(dir);
+  o.params.posyaw_min_spread_m = 1e3;  // every window counts as "vertical"
+  const EvalResult r = evaluateRun(o);
+  EXPECT_EQ(readMetrics(r)["alignment"]["yaw_from"].as<std::string>(), "reference_attitude");
+  EXPECT_LT(r.metrics.init_window->translation_m->norm, kInterpTolM);
+  const Expected e = expectedDrift(test::kWindowStartS);
+  EXPECT_NEAR(r.metrics.long_term.final_drift_m, e.final_error.norm(), kInterpTolM);
+}
+
+TEST(Evaluate, IgnoringTheLeverArmWouldShowUp) {
+  // Guard on the fixture itself: the antenna swings by more than the tolerance, so the exact
+  // init-window result above depends on applying the lever arm.
+  const Vec3 a0 = test::truthAttitude(4.5) * test::kLeverArm;
+  const Vec3 a1 = test::truthAttitude(29.5) * test::kLeverArm;
+  EXPECT_GT((a1 - a0).norm(), 100 * kInterpTolM);
+}
+
+// Square corners with a zero-mean, zero-moment z offset: the best rigid fit is the true
+// transform, leaving |d| = eps at every point, so APE = eps for se3 and sim3 (hand computation).
+void writeSquarePair(const std::string& dir, double eps) {
+  fs::create_directories(dir);
+  const Vec3 corners[4] = {Vec3(1, 1, 0), Vec3(-1, 1, 0), Vec3(-1, -1, 0), Vec3(1, -1, 0)};
+  const double sign[4] = {1, -1, 1, -1};
+  const SE3 T_est_ref(Quat(Eigen::AngleAxisd(0.8, Vec3(1, 2, 3).normalized())), Vec3(5, 6, 7));
+  std::ofstream ref(dir + "/ref.tum");
+  std::ofstream est(dir + "/est.tum");
+  ref << std::fixed << std::setprecision(9);
+  est << std::fixed << std::setprecision(9);
+  for (int k = 0; k < 8; ++k) {
+    const double t = 100.0 + 0.1 * k;
+    const Vec3 p = corners[k % 4];
+    const Vec3 q = T_est_ref * (p + Vec3(0, 0, eps * sign[k % 4]));
+    const Quat qe = T_est_ref.quat();
+    ref << t << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << " 0 0 0 1\n";
+    est << t << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << qe.x() << ' ' << qe.y()
+        << ' ' << qe.z() << ' ' << qe.w() << '\n';
+  }
+}
+
+TEST(Evaluate, Se3AndSim3ApeMatchAHandComputationOnPlainFiles) {
+  const std::string dir = testDir();
+  writeSquarePair(dir, 0.05);
+  EvalOptions o;
+  o.reference_file = dir + "/ref.tum";
+  o.estimate_file = dir + "/est.tum";
+  o.plots = false;
+  // 1e-8 m: the files hold 9 decimals.
+  o.align = AlignMethod::kSe3;
+  const EvalResult r = evaluateRun(o);
+  EXPECT_NEAR(r.metrics.long_term.ate_m.norm, 0.05, 1e-8);
+  EXPECT_NEAR(r.metrics.long_term.ate_m.z, 0.05, 1e-8);
+  EXPECT_NEAR(r.metrics.long_term.ate_m.x, 0.0, 1e-8);
+  const YAML::Node j = readMetrics(r);
+  EXPECT_EQ(j["alignment"]["scale"].as<double>(), 1.0);
+  EXPECT_EQ(j["estimate"]["time_unit"].as<std::string>(), "s");
+  EXPECT_EQ(j["estimate"]["format"].as<std::string>(), "tum");
+  EXPECT_EQ(r.out_dir, dir + "/eval");
+  // sim3 shrinks the estimate: Umeyama's s = trace(D S) / var(src) = 2 / (2 + eps^2) (the
+  // corners have |p|^2 = 2, the offsets add eps^2 to the variance but nothing to the
+  // covariance), residual (1 - s) p - s d with p perpendicular to d, so APE^2 = 2 (1 - s)^2 + s^2
+  // eps^2.
+  o.align = AlignMethod::kSim3;
+  const double eps = 0.05;
+  const double s = 2.0 / (2.0 + eps * eps);
+  const EvalResult r3 = evaluateRun(o);
+  EXPECT_NEAR(readMetrics(r3)["alignment"]["scale"].as<double>(), s, 1e-8);
+  EXPECT_NEAR(r3.metrics.long_term.ate_m.norm,
+              std::sqrt(2.0 * (1.0 - s) * (1.0 - s) + s * s * eps * eps), 1e-8);
+  EXPECT_NEAR(r3.metrics.long_term.ate_m.x, 1.0 - s, 1e-8);
+  o.align = AlignMethod::kNone;  // unaligned: the 5, 6, 7 m shift dominates
+  EXPECT_GT(evaluateRun(o).metrics.long_term.ate_m.norm, 5.0);
+}
+
+void expectInputError(const EvalOptions& o, const std::string& file_part,
+                      const std::string& field_part) {
+  try {
+    evaluateRun(o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.file().find(file_part), std::string::npos) << e.what();
+    EXPECT_NE(e.field().find(field_part), std::string::npos) << e.what();
+  }
+}
+
+TEST(EvaluateBadInput, EmptyRun) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  std::ofstream(dir + "/run/trajectory.csv") << "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n";
+  expectInputError(datasetOptions(dir), "trajectory.csv", "");
+  EXPECT_FALSE(fs::exists(dir + "/run/eval/metrics.json"));
+}
+
+TEST(EvaluateBadInput, NoTimeOverlap) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  std::vector<NavState> late = test::estimateStates();
+  for (NavState& s : late) s.t_ns += secondsToNs(1000.0);
+  writeStateCsv(dir + "/run/trajectory.csv", late);
+  expectInputError(datasetOptions(dir), "trajectory.csv", "timestamp");
+}
+
+TEST(EvaluateBadInput, NonFiniteRow) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  std::ofstream(dir + "/run/trajectory.csv", std::ios::app)
+      << "2000000000000000,1,inf,0,1,0,0,0,0,0,0,0,0,0,0,0,0\n";
+  try {
+    evaluateRun(datasetOptions(dir));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 583);  // header + 581 rows + the bad one
+    EXPECT_NE(e.field().find("column 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EvaluateBadInput, MissingFilesAndFolders) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  EvalOptions o = datasetOptions(dir);
+  o.run_dir = dir + "/no_such_run";
+  expectInputError(o, "no_such_run", "--run");
+  fs::remove(dir + "/run/trajectory.csv");
+  expectInputError(datasetOptions(dir), "run", "trajectory.csv");
+  o = datasetOptions(dir);
+  o.dataset_dir = dir + "/no_such_dataset";
+  expectInputError(o, "no_such_dataset", "");
+  fs::remove_all(dir + "/dataset/mav0/rtk0");
+  fs::remove_all(dir + "/dataset/mav0/state_groundtruth_estimate0");
+  test::writeFixture(dir + "/other");
+  o = datasetOptions(dir);
+  o.run_dir = dir + "/other/run";
+  expectInputError(o, "mav0", "rtk0");
+  EvalOptions files;
+  files.reference_file = dir + "/missing_ref.tum";
+  files.estimate_file = dir + "/other/run/trajectory.csv";
+  expectInputError(files, "missing_ref.tum", "");
+  files.reference_file.clear();
+  expectInputError(files, "--reference", "");
+  expectInputError(EvalOptions{}, "--dataset", "");
+}
+
+TEST(EvaluateBadInput, BadInitWindow) {
+  for (const std::string text : {"5:3", "a:b", "5", "-1:2", "1:2x", ":", "1:1", "nan:3"}) {
+    try {
+      parseTimeWindow(text, "--init-window");
+      FAIL() << "accepted '" << text << "'";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "--init-window");
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  }
+  const TimeWindow w = parseTimeWindow("0:2.5", "--init-window");
+  EXPECT_EQ(w.t_start_s, 0.0);
+  EXPECT_EQ(w.t_end_s, 2.5);
+  // A window after the data leaves nothing to evaluate.
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  EvalOptions o = datasetOptions(dir);
+  o.init_window = parseTimeWindow("100:200", "--init-window");
+  expectInputError(o, "--init-window", "");
+}
+
+TEST(EvaluatePlots, MissingPythonIsAWarningAndEverythingElseIsWritten) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  EvalOptions o = datasetOptions(dir);
+  o.plots = true;
+  o.plot.python = "/no/such/python3";
+  const EvalResult r = evaluateRun(o);
+  EXPECT_TRUE(r.plots.pngs.empty());
+  EXPECT_NE(r.plots.warning.find("/no/such/python3 not found"), std::string::npos);
+  EXPECT_TRUE(fs::exists(r.metrics_json));
+  EXPECT_TRUE(fs::exists(r.table_md));
+}
+
+TEST(EvaluatePlots, PythonWithoutMatplotlibIsAWarning) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  fs::create_directories(dir + "/bin");
+  // An interpreter that fails every import, like the pyenv python3 first on PATH here.
+  std::ofstream(dir + "/bin/python3") << "#!/bin/sh\nexit 1\n";
+  fs::permissions(dir + "/bin/python3", fs::perms::owner_all);
+  EvalOptions o = datasetOptions(dir);
+  o.plots = true;
+  o.plot.python = dir + "/bin/python3";
+  const EvalResult r = evaluateRun(o);
+  EXPECT_TRUE(r.plots.pngs.empty());
+  EXPECT_NE(r.plots.warning.find("cannot import matplotlib"), std::string::npos);
+}
+
+TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  EvalOptions o = datasetOptions(dir);
+  o.plots = true;
+  const EvalResult r = evaluateRun(o);
+  EXPECT_EQ(r.plots.warning, "");
+  std::vector<std::string> names;
+  for (const std::string& p : r.plots.pngs) names.push_back(fs::path(p).filename().string());
+  EXPECT_EQ(names, (std::vector<std::string>{"errors_init_window.png", "errors_position.png",
+                                             "homography_indicator.png", "trajectory_side.png",
+                                             "trajectory_top.png"}));
+}
+
 }  // namespace
 }  // namespace hvio::eval
