@@ -80,29 +80,23 @@ std::vector<std::optional<double>> changes(const CompareRow& row, const CompareR
   return out;
 }
 
-void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
-  const auto base = baselines(rows);
-  const std::string first = rows.empty() ? "" : rows.front().config;
-  out << "# Comparison\n\n| dataset | config | status | initialized | init time [s] |";
-  for (const Column& c : columns()) out << ' ' << c.md_name << " |";
-  out << " real-time factor |\n|---|---|---|---|---|";
-  for (size_t i = 0; i < columns().size(); ++i) out << "---|";
-  out << "---|\n";
-  for (const CompareRow& r : rows) {
-    const CompareValues v = compareValues(r.metrics);
-    out << "| " << r.dataset << " | " << r.config << " | " << status(r) << " | "
-        << (initialized(r).empty() ? "n/a" : initialized(r)) << " | "
-        << number(r.metrics ? r.metrics->init_time_s : std::nullopt, 2, "n/a") << " |";
-    for (const Column& c : columns()) out << ' ' << number(v.*c.value, 3, "n/a") << " |";
-    out << ' ' << number(r.metrics ? r.metrics->real_time_factor : std::nullopt, 2, "n/a")
-        << " |\n";
-  }
-  out << "\n## Change vs " << first << " (negative: smaller error than " << first << ")\n\n"
-      << "| dataset | config |";
-  for (const Column& c : columns()) out << ' ' << c.md_name << " |";
-  out << "\n|---|---|";
-  for (size_t i = 0; i < columns().size(); ++i) out << "---|";
+// A markdown table header: the given columns around the metric columns.
+void writeMdHeader(std::ostream& out, const std::vector<std::string>& before,
+                   const std::vector<std::string>& after) {
+  std::vector<std::string> names = before;
+  for (const Column& c : columns()) names.push_back(c.md_name);
+  names.insert(names.end(), after.begin(), after.end());
+  out << '|';
+  for (const std::string& n : names) out << ' ' << n << " |";
+  out << "\n|";
+  for (size_t i = 0; i < names.size(); ++i) out << "---|";
   out << '\n';
+}
+
+void writeChanges(std::ostream& out, const std::vector<CompareRow>& rows,
+                  const std::map<std::string, const CompareRow*>& base, const std::string& first) {
+  out << "\n## Change vs " << first << " (negative: smaller error than " << first << ")\n\n";
+  writeMdHeader(out, {"dataset", "config"}, {});
   std::vector<std::string> sentences;
   for (const CompareRow& r : rows) {
     if (r.config == first) continue;
@@ -120,6 +114,26 @@ void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
   }
   if (!sentences.empty()) out << '\n';
   for (const std::string& s : sentences) out << s << '\n';
+}
+
+void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
+  const auto base = baselines(rows);
+  const std::string first = rows.empty() ? "" : rows.front().config;
+  out << "# Comparison\n\n";
+  writeMdHeader(out, {"dataset", "config", "status", "initialized", "init time [s]"},
+                {"real-time factor"});
+  for (const CompareRow& r : rows) {
+    const CompareValues v = compareValues(r.metrics);
+    out << "| " << r.dataset << " | " << r.config << " | " << status(r) << " | "
+        << (initialized(r).empty() ? "n/a" : initialized(r)) << " | "
+        << number(r.metrics ? r.metrics->init_time_s : std::nullopt, 2, "n/a") << " |";
+    for (const Column& c : columns()) out << ' ' << number(v.*c.value, 3, "n/a") << " |";
+    out << ' ' << number(r.metrics ? r.metrics->real_time_factor : std::nullopt, 2, "n/a")
+        << " |\n";
+  }
+  const bool several =
+      std::any_of(rows.begin(), rows.end(), [&](const CompareRow& r) { return r.config != first; });
+  if (several) writeChanges(out, rows, base, first);
   bool any_failed = false;
   for (const CompareRow& r : rows) {
     if (r.metrics) continue;

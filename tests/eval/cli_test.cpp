@@ -1,1 +1,60 @@
+// The hvio binary's exit codes for eval and compare: 0 success, 2 bad input or usage, 1 for a
+// comparison with a failed run.
 #include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "eval/fixture.h"
+#include "eval/process.h"
+
+namespace hvio::eval {
+namespace {
+namespace fs = std::filesystem;
+
+std::string testDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::temp_directory_path() / (std::string("hvio_cli_") + info->name());
+  test::writeFixture(dir.string());
+  return dir.string();
+}
+
+int hvio(std::vector<std::string> args) {
+  args.insert(args.begin(), HVIO_EXECUTABLE);
+  return runProcess(args);
+}
+
+TEST(Cli, EvalSucceedsAndWritesItsFiles) {
+  const std::string dir = testDir();
+  EXPECT_EQ(hvio({"eval", "--dataset", dir + "/dataset", "--run", dir + "/run", "--no-plots",
+                  "--frame", "ned", "--out", dir + "/out"}),
+            0);
+  EXPECT_TRUE(fs::exists(dir + "/out/metrics.json"));
+  EXPECT_FALSE(fs::exists(dir + "/out/trajectory_top.png"));
+}
+
+TEST(Cli, EvalBadInputExitsTwo) {
+  const std::string dir = testDir();
+  EXPECT_EQ(hvio({"eval", "--reference", dir + "/nope.tum", "--estimate", dir + "/run/x.tum"}), 2);
+  EXPECT_EQ(hvio({"eval", "--dataset", dir + "/dataset", "--run", dir + "/run", "--no-plots",
+                  "--init-window", "5:3"}),
+            2);
+  EXPECT_EQ(hvio({"eval", "--dataset", dir + "/dataset", "--run", dir + "/run", "--frame", "xyz"}),
+            2);
+  EXPECT_EQ(hvio({"eval", "--dataset", dir + "/dataset", "--reference", dir + "/a.tum"}), 2);
+}
+
+TEST(Cli, CompareWithAFailingRunExitsOneAndWritesTheTable) {
+  // On a dataset without images `hvio run` fails whatever its state of completion.
+  const std::string dir = testDir();
+  std::ofstream(dir + "/a.yaml") << "estimator: {}\n";
+  EXPECT_EQ(hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/a.yaml", "--out",
+                  dir + "/cmp", "--no-plots"}),
+            1);
+  EXPECT_TRUE(fs::exists(dir + "/cmp/compare.csv"));
+  EXPECT_EQ(hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/missing.yaml",
+                  "--out", dir + "/cmp"}),
+            2);
+}
+
+}  // namespace
+}  // namespace hvio::eval

@@ -1,1 +1,227 @@
+#include "eval/compare.h"
+
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "eval/fixture.h"
+
+namespace hvio::eval {
+namespace {
+namespace fs = std::filesystem;
+
+std::string testDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::temp_directory_path() / (std::string("hvio_compare_") + info->name());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::vector<std::string>> readCsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    if (!line.empty() && line.back() == ',') fields.push_back("");
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+Metrics metrics(double x, double y, double z, double ate) {
+  Metrics m;
+  WindowMetrics w;
+  w.translation_m = AxisRmse{x, y, z, std::sqrt(x * x + y * y + z * z)};
+  m.init_window = w;
+  m.long_term.ate_m.norm = ate;
+  m.long_term.max_abs_error_m = Vec3(0.5, 2.0, 1.0);
+  m.long_term.drift_percent = 1.0;
+  m.initialized = true;
+  m.init_time_s = 20.0;
+  m.real_time_factor = 2.0;
+  return m;
+}
+
+TEST(Compare, RelativeChange) {
+  EXPECT_NEAR(*relativeChangePercent(0.1, 0.0616), -38.4, 1e-9);
+  EXPECT_NEAR(*relativeChangePercent(2.0, 3.0), 50.0, 1e-12);
+  EXPECT_FALSE(relativeChangePercent(0.0, 1.0));
+  EXPECT_FALSE(relativeChangePercent(std::nullopt, 1.0));
+  EXPECT_FALSE(relativeChangePercent(1.0, std::nullopt));
+}
+
+TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
+  const std::string dir = testDir();
+  // The paper's IV.A numbers: RMSE reduced by 38.4 %, 89.9 % and 79.3 % in x, y and z.
+  std::vector<CompareRow> rows(4);
+  rows[0] = {"takeoff", "baseline", "r0", "e0", metrics(0.1, 0.2, 0.3, 1.0), ""};
+  rows[1] = {"takeoff", "paper", "r1", "e1", metrics(0.0616, 0.0202, 0.0621, 0.5), ""};
+  rows[2] = {"lawn", "baseline", "r2", "e2", std::nullopt, "hvio run exited with 1"};
+  rows[3] = {"lawn", "paper", "r3", "e3", metrics(1, 1, 1, 1), ""};
+  writeComparison(rows, dir);
+
+  const std::string md = readAll(dir + "/compare.md");
+  EXPECT_NE(md.find("## Change vs baseline"), std::string::npos) << md;
+  EXPECT_NE(
+      md.find("| takeoff | paper | -38.4 % | -89.9 % | -79.3 % | -50.0 % | +0.0 % | +0.0 % |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("paper on takeoff: init-window RMSE -38.4 %, -89.9 % and -79.3 % in x, y and z"),
+      std::string::npos)
+      << md;
+  // The lawn baseline failed: its row says so and lawn/paper has no change to report.
+  EXPECT_NE(md.find("| lawn | baseline | failed |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| lawn | paper | n/a | n/a | n/a | n/a | n/a | n/a |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("- lawn / baseline: hvio run exited with 1"), std::string::npos) << md;
+
+  const auto csv = readCsv(dir + "/compare.csv");
+  ASSERT_EQ(csv.size(), 5u);
+  const std::vector<std::string>& header = csv[0];
+  const auto col = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  ASSERT_LT(col("change_init_rmse_x_m_percent"), header.size());
+  EXPECT_EQ(csv[2][col("config")], "paper");
+  EXPECT_EQ(csv[2][col("init_rmse_y_m")], "0.020200");
+  EXPECT_EQ(csv[2][col("change_init_rmse_x_m_percent")], "-38.400");
+  EXPECT_EQ(csv[2][col("change_init_rmse_y_m_percent")], "-89.900");
+  EXPECT_EQ(csv[2][col("change_init_rmse_z_m_percent")], "-79.300");
+  EXPECT_EQ(csv[2][col("max_abs_error_m")], "2.000000");            // the largest axis
+  EXPECT_EQ(csv[1][col("change_init_rmse_x_m_percent")], "0.000");  // the baseline itself
+  EXPECT_EQ(csv[3][col("status")], "failed");
+  EXPECT_EQ(csv[3][col("ate_rmse_m")], "");
+  EXPECT_EQ(csv[4][col("change_ate_rmse_m_percent")], "");
+}
+
+// A stand-in for `hvio run`: copies a prepared run into --out, fails for configs named *bad*,
+// and records its arguments.
+std::string fakeRun(const std::string& dir, const std::string& prepared_run) {
+  const std::string path = dir + "/fake_hvio";
+  std::ofstream(path) << "#!/bin/sh\n"
+                         "echo \"$@\" >> '"
+                      << dir
+                      << "/calls.txt'\n"
+                         "out=''; cfg=''\n"
+                         "while [ $# -gt 0 ]; do\n"
+                         "  case \"$1\" in --out) out=\"$2\"; shift;; --config) cfg=\"$2\"; "
+                         "shift;; esac\n"
+                         "  shift\n"
+                         "done\n"
+                         "case \"$cfg\" in *bad*) exit 3;; esac\n"
+                         "mkdir -p \"$out\" && cp '"
+                      << prepared_run << "'/* \"$out\"/\n";
+  fs::permissions(path, fs::perms::owner_all);
+  return path;
+}
+
+CompareOptions options(const std::string& dir) {
+  CompareOptions o;
+  o.datasets = {dir + "/fx/dataset"};
+  o.configs = {dir + "/good.yaml", dir + "/bad.yaml"};
+  o.out_dir = dir + "/out";
+  o.overrides = {"estimator.pixel_deviation.mode=fixed"};
+  o.eval.plots = false;
+  std::ofstream(dir + "/good.yaml") << "base: x.yaml\n";
+  std::ofstream(dir + "/bad.yaml") << "base: x.yaml\n";
+  return o;
+}
+
+TEST(Compare, AFailedRunIsAFailedRowAndTheOthersAreStillWritten) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  const CompareResult r = runComparison(o);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.failed, 1u);
+  ASSERT_TRUE(r.rows[0].metrics);
+  EXPECT_FALSE(r.rows[1].metrics);
+  EXPECT_EQ(r.rows[1].failure, "hvio run exited with 3");
+  EXPECT_EQ(r.rows[0].run_dir, dir + "/out/runs/dataset__good");
+  EXPECT_TRUE(fs::exists(dir + "/out/runs/dataset__good/eval/metrics.json"));
+  // The evaluation in compare is the same as `hvio eval` on that run.
+  EvalOptions e;
+  e.dataset_dir = dir + "/fx/dataset";
+  e.run_dir = dir + "/fx/run";
+  e.plots = false;
+  EXPECT_DOUBLE_EQ(r.rows[0].metrics->long_term.ate_m.norm,
+                   evaluateRun(e).metrics.long_term.ate_m.norm);
+  const std::string calls = readAll(dir + "/calls.txt");
+  EXPECT_NE(
+      calls.find("run --dataset " + dir + "/fx/dataset --config " + dir + "/good.yaml --out " +
+                 dir + "/out/runs/dataset__good --set estimator.pixel_deviation.mode=fixed"),
+      std::string::npos)
+      << calls;
+  const std::string md = readAll(r.compare_md);
+  EXPECT_NE(md.find("| dataset | bad | failed |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| dataset | good | ok | yes |"), std::string::npos) << md;
+}
+
+TEST(Compare, EveryRunFailingStillWritesTheTables) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.executable = "/bin/false";
+  const CompareResult r = runComparison(o);
+  EXPECT_EQ(r.failed, 2u);
+  EXPECT_TRUE(fs::exists(r.compare_csv));
+  EXPECT_EQ(readCsv(r.compare_csv).size(), 3u);
+}
+
+TEST(Compare, AStaleRunIsNotEvaluatedAfterAFailure) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.configs = {dir + "/good.yaml"};
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  EXPECT_EQ(runComparison(o).failed, 0u);
+  o.executable = "/bin/false";
+  EXPECT_EQ(runComparison(o).failed, 1u);
+}
+
+TEST(Compare, ARunWhoseOutputCannotBeEvaluatedIsAFailedRow) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  std::ofstream(dir + "/fx/run/trajectory.csv") << "# nothing\n";
+  CompareOptions o = options(dir);
+  o.configs = {dir + "/good.yaml"};
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  const CompareResult r = runComparison(o);
+  EXPECT_EQ(r.failed, 1u);
+  EXPECT_NE(r.rows[0].failure.find("evaluation failed"), std::string::npos) << r.rows[0].failure;
+}
+
+TEST(Compare, BadOptionsAreInputErrors) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.configs.push_back(dir + "/missing.yaml");
+  EXPECT_THROW(runComparison(o), InputError);
+  o = options(dir);
+  o.datasets.push_back(dir + "/missing_dataset");
+  EXPECT_THROW(runComparison(o), InputError);
+  o = options(dir);
+  o.configs.clear();
+  EXPECT_THROW(runComparison(o), InputError);
+  o = options(dir);
+  o.datasets.clear();
+  EXPECT_THROW(runComparison(o), InputError);
+}
+
+}  // namespace
+}  // namespace hvio::eval
