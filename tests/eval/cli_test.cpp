@@ -12,10 +12,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / (std::string("hvio_cli_") + info->name());
-  test::writeFixture(dir.string());
-  return dir.string();
+  const std::string dir = test::freshTestDir("hvio_cli_");
+  test::writeFixture(dir);
+  return dir;
 }
 
 int hvio(std::vector<std::string> args) {

@@ -13,13 +13,7 @@ namespace hvio::eval {
 namespace {
 namespace fs = std::filesystem;
 
-std::string testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / (std::string("hvio_compare_") + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
+std::string testDir() { return test::freshTestDir("hvio_compare_"); }
 
 std::string readAll(const std::string& path) {
   std::ifstream in(path);

@@ -22,10 +22,7 @@ using test::FixtureOptions;
 // 0.2 m * (0.005 rad)^2 / 8, negligible). 1e-3 m bounds it with margin.
 constexpr double kInterpTolM = 1e-3;
 
-std::string testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return (fs::temp_directory_path() / (std::string("hvio_eval_") + info->name())).string();
-}
+std::string testDir() { return test::freshTestDir("hvio_eval_"); }
 
 EvalOptions datasetOptions(const std::string& dir) {
   EvalOptions o;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <GeographicLib/LocalCartesian.hpp>
 
 #include "core/lie.h"
@@ -83,6 +84,16 @@ inline std::vector<NavState> estimateStates() {
     states.push_back(s);
   }
   return states;
+}
+
+// An empty folder under the temp dir named after the running test (tests run in parallel).
+inline std::string freshTestDir(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    (prefix + info->test_suite_name() + "_" + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
 }
 
 struct FixtureOptions {
