@@ -22,6 +22,9 @@ void addCompareCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--out", options->out_dir, "output folder")->required();
   cmd->add_option("--set", options->overrides, "key=value override for every run (repeatable)");
+  cmd->add_option("--runner", options->executable,
+                  "executable that provides `run` (default: this hvio)")
+      ->group("");  // for tests and for comparing against another build
   addEvalFlags(cmd, &options->eval);
   cmd->callback([options] {
     const eval::CompareResult result = eval::runComparison(*options);

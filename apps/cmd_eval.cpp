@@ -29,7 +29,8 @@ void addEvalCommand(CLI::App& app) {
   cmd->add_option("--init-window", *init_window,
                   "T0:T1 seconds from the start; overrides run.json's init window");
   cmd->add_option("--rpe-segments", options->params.rpe_segments_m,
-                  "RPE segment lengths in m (default 10..50 % of the distance)")
+                  "RPE segment lengths in m, comma separated (default 10..50 % of the distance)")
+      ->delimiter(',')
       ->check(CLI::PositiveNumber);
   addEvalFlags(cmd, options.get());
   cmd->callback([options, init_window] {

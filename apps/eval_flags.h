@@ -18,11 +18,13 @@ inline void addEvalFlags(CLI::App* cmd, eval::EvalOptions* options) {
                                                            {"sim3", eval::AlignMethod::kSim3},
                                                            {"none", eval::AlignMethod::kNone}};
   cmd->add_option("--frame", options->frame, "evaluation frame at the first RTK fix: enu|ned")
-      ->transform(CLI::CheckedTransformer(frames, CLI::ignore_case))
+      ->transform(CLI::CheckedTransformer(frames, CLI::ignore_case).description(""))
+      ->type_name("enu|ned")
       ->default_str("enu");
   cmd->add_option("--align", options->align,
                   "posyaw (4-DoF on the init window) | se3 | sim3 (Umeyama, whole run) | none")
-      ->transform(CLI::CheckedTransformer(aligns, CLI::ignore_case))
+      ->transform(CLI::CheckedTransformer(aligns, CLI::ignore_case).description(""))
+      ->type_name("posyaw|se3|sim3|none")
       ->default_str("posyaw");
   cmd->add_option("--max-gap", options->params.max_gap_s,
                   "largest reference gap (s) bridged by interpolation")

@@ -57,10 +57,16 @@ def shade_init(ax, metrics):
                    label="init window")
 
 
+def reference_label(metrics):
+    source = (metrics.get("reference") or {}).get("positions") or ""
+    return "reference (RTK)" if "rtk0" in source else "reference"
+
+
 def plot_trajectory(out_dir, e, metrics):
     frame = metrics["frame"]
+    ref_label = reference_label(metrics)
     fig, ax = plt.subplots(figsize=(6, 6))
-    ax.plot(e["p_ref_x"], e["p_ref_y"], "k-", lw=1.5, label="reference (RTK)")
+    ax.plot(e["p_ref_x"], e["p_ref_y"], "k-", lw=1.5, label=ref_label)
     ax.plot(e["p_est_x"], e["p_est_y"], "-", color=COLORS[0], lw=1.2,
             label="estimate (%s aligned)" % metrics["align"])
     ax.plot(e["p_ref_x"][:1], e["p_ref_y"][:1], "ko", label="start")
@@ -75,7 +81,7 @@ def plot_trajectory(out_dir, e, metrics):
     fig, axs = plt.subplots(1, 2, figsize=(10, 4.5))
     for ax, i in zip(axs, (0, 1)):
         c = "xyz"[i]
-        ax.plot(e["p_ref_" + c], e["p_ref_z"], "k-", lw=1.5, label="reference (RTK)")
+        ax.plot(e["p_ref_" + c], e["p_ref_z"], "k-", lw=1.5, label=ref_label)
         ax.plot(e["p_est_" + c], e["p_est_z"], "-", color=COLORS[0], lw=1.2, label="estimate")
         ax.set_xlabel(label(frame, i))
         ax.set_ylabel(label(frame, 2))
