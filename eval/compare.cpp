@@ -169,7 +169,22 @@ void writeCsv(std::ostream& out, const std::vector<CompareRow>& rows) {
 std::string shortName(const std::string& path, bool stem) {
   fs::path p = fs::path(path).lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
+  if (!stem && p.filename() == "mav0" && p.has_parent_path()) p = p.parent_path();
   return (stem ? p.stem() : p.filename()).string();
+}
+
+// Short names for paths, made unique with a numeric suffix ("takeoff", "takeoff_2").
+std::vector<std::string> uniqueNames(const std::vector<std::string>& paths, bool stem) {
+  std::vector<std::string> names;
+  for (const std::string& path : paths) {
+    const std::string base = shortName(path, stem);
+    std::string name = base;
+    for (int k = 2; std::find(names.begin(), names.end(), name) != names.end(); ++k) {
+      name = base + "_" + std::to_string(k);
+    }
+    names.push_back(name);
+  }
+  return names;
 }
 
 }  // namespace
@@ -231,11 +246,15 @@ CompareResult runComparison(const CompareOptions& options) {
 
   CompareResult result;
   const size_t total = options.datasets.size() * options.configs.size();
-  for (const std::string& dataset : options.datasets) {
-    for (const std::string& config : options.configs) {
+  const std::vector<std::string> dataset_names = uniqueNames(options.datasets, false);
+  const std::vector<std::string> config_names = uniqueNames(options.configs, true);
+  for (size_t d = 0; d < options.datasets.size(); ++d) {
+    const std::string& dataset = options.datasets[d];
+    for (size_t c = 0; c < options.configs.size(); ++c) {
+      const std::string& config = options.configs[c];
       CompareRow row;
-      row.dataset = shortName(dataset, false);
-      row.config = shortName(config, true);
+      row.dataset = dataset_names[d];
+      row.config = config_names[c];
       row.run_dir = (out / "runs" / (row.dataset + "__" + row.config)).string();
       // A stale run from an earlier comparison must not be evaluated in place of a failed one.
       fs::remove_all(row.run_dir, ec);
@@ -254,7 +273,8 @@ CompareResult runComparison(const CompareOptions& options) {
         try {
           row.metrics = evaluateRun(eval).metrics;
           row.eval_dir = eval.out_dir;
-        } catch (const InputError& e) {
+        } catch (const std::exception& e) {
+          // One unreadable run must not lose the other rows.
           row.failure = std::string("evaluation failed: ") + e.what();
         }
       }

@@ -200,6 +200,25 @@ TEST(Compare, ARunWhoseOutputCannotBeEvaluatedIsAFailedRow) {
   EXPECT_NE(r.rows[0].failure.find("evaluation failed"), std::string::npos) << r.rows[0].failure;
 }
 
+TEST(Compare, SameNamedDatasetsAndConfigsGetDistinctRunFolders) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/a/takeoff");
+  test::writeFixture(dir + "/b/takeoff");
+  CompareOptions o = options(dir);
+  o.datasets = {dir + "/a/takeoff/dataset", dir + "/b/takeoff/dataset/"};
+  fs::create_directories(dir + "/other");
+  std::ofstream(dir + "/other/good.yaml") << "base: x.yaml\n";
+  o.configs = {dir + "/good.yaml", dir + "/other/good.yaml"};
+  o.executable = fakeRun(dir, dir + "/a/takeoff/run");
+  const CompareResult r = runComparison(o);
+  ASSERT_EQ(r.rows.size(), 4u);
+  EXPECT_EQ(r.failed, 0u);
+  EXPECT_EQ(r.rows[0].run_dir, dir + "/out/runs/dataset__good");
+  EXPECT_EQ(r.rows[1].run_dir, dir + "/out/runs/dataset__good_2");
+  EXPECT_EQ(r.rows[2].run_dir, dir + "/out/runs/dataset_2__good");
+  EXPECT_EQ(r.rows[3].run_dir, dir + "/out/runs/dataset_2__good_2");
+}
+
 TEST(Compare, BadOptionsAreInputErrors) {
   const std::string dir = testDir();
   test::writeFixture(dir + "/fx");
