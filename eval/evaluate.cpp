@@ -30,7 +30,9 @@ struct Reference {
   std::string states_source;
   std::optional<RtkTrack> rtk;
   std::optional<Vec3> groundtruth_offset_m;  // translation ground-truth world -> E
-  double groundtruth_offset_residual_m = 0.0;
+  std::optional<double> groundtruth_offset_residual_m;
+  std::string format = "rtk_csv";  // of the position file
+  std::string time_unit = "ns";
 };
 
 struct Inputs {
@@ -90,11 +92,12 @@ void attachGroundTruth(Reference* ref, Trajectory gt, const std::string& gt_path
     double sq = 0.0;
     for (const Vec3& o : offsets) sq += (o - offset).squaredNorm();
     ref->groundtruth_offset_m = offset;
-    ref->groundtruth_offset_residual_m = std::sqrt(sq / static_cast<double>(offsets.size()));
+    const double residual_m = std::sqrt(sq / static_cast<double>(offsets.size()));
+    ref->groundtruth_offset_residual_m = residual_m;
     // More than RTK noise left over means the ground truth is not ENU at the RTK origin.
-    if (ref->groundtruth_offset_residual_m > 0.1) {
+    if (residual_m > 0.1) {
       spdlog::warn("{}: ground truth and RTK disagree by {:.3f} m RMS after a translation", gt_path,
-                   ref->groundtruth_offset_residual_m);
+                   residual_m);
     }
     for (Vec3& p : gt.p_w_b) p += offset;
   }
@@ -123,8 +126,11 @@ Inputs loadDatasetInputs(const EvalOptions& options) {
     ref.p_b_point = readRtkSensorYaml(layout.rtk() + "/sensor.yaml").p_b_antenna;
   }
   if (has_gt) {
-    Trajectory gt = readTrajectoryFile(gt_csv).trajectory;
+    TrajectoryFile file = readTrajectoryFile(gt_csv);
+    Trajectory& gt = file.trajectory;
     if (!has_rtk) {
+      ref.format = toString(file.format);
+      ref.time_unit = toString(file.time_unit);
       ref.position_source = gt_csv;
       ref.t_ns = gt.t_ns;
       ref.p_E_point = gt.p_w_b;
@@ -149,8 +155,11 @@ Inputs loadDatasetInputs(const EvalOptions& options) {
 
 Inputs loadFileInputs(const EvalOptions& options) {
   Inputs in;
-  Trajectory gt = readTrajectoryFile(options.reference_file).trajectory;
+  TrajectoryFile file = readTrajectoryFile(options.reference_file);
+  Trajectory& gt = file.trajectory;
   Reference& ref = in.reference;
+  ref.format = toString(file.format);
+  ref.time_unit = toString(file.time_unit);
   ref.position_source = options.reference_file;
   ref.t_ns = gt.t_ns;
   ref.p_E_point = gt.p_w_b;
@@ -501,6 +510,9 @@ EvalResult evaluateRun(const EvalOptions& options) {
   }
   context.p_b_point = in.reference.p_b_point;
   context.groundtruth_offset_m = in.reference.groundtruth_offset_m;
+  context.groundtruth_offset_residual_m = in.reference.groundtruth_offset_residual_m;
+  context.reference_format = in.reference.format;
+  context.reference_time_unit = in.reference.time_unit;
   context.alignment = fit.T_E_w;
   context.fit_window = fit.window_source;
   context.fit_t_start_s = nsToSeconds(fit.t_start_ns - t0_ns);

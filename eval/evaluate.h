@@ -41,8 +41,10 @@ struct EvalParams {
   double max_gap_s = 0.25;
   // posyaw without an init window is fitted on this many seconds from the start.
   double posyaw_fallback_window_s = 10.0;
-  // Below this horizontal spread (m) of the fit window, posyaw takes its yaw from the reference
-  // attitudes when there are any: 2 cm RTK noise over 0.3 m is several degrees of yaw.
+  // Below this RMS horizontal spread (m) of the fit window (0.3 m is ~1 m of straight travel),
+  // posyaw takes its yaw from the reference attitudes when there are any: with 2 cm RTK noise
+  // and ~40 poses the position-only yaw is uncertain by 0.02 / (0.3 sqrt(40)) rad ~ 0.6 deg or
+  // more, while ground-truth attitude is exact.
   double posyaw_min_spread_m = 0.3;
   std::vector<double> rpe_segments_m;  // empty: 10..50 % of the distance (rpg)
 };

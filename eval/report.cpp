@@ -184,7 +184,10 @@ void writeMetricsJson(const std::string& path, const Metrics& m, const ReportCon
   ref["rtk_rows_skipped_not_fixed"] = optionalJson(c.rtk_rows_not_fixed);
   ref["origin"] = optionalVecJson(c.origin_lla, "latitude_deg", "longitude_deg", "altitude_m");
   ref["lever_arm_b_m"] = vecJson(c.p_b_point, "x", "y", "z");
+  ref["format"] = c.reference_format;
+  ref["time_unit"] = c.reference_time_unit;
   ref["groundtruth_offset_enu_m"] = optionalVecJson(c.groundtruth_offset_m, "x", "y", "z");
+  ref["groundtruth_offset_residual_m"] = c.groundtruth_offset_residual_m;
   Json& est = j["estimate"];
   est["file"] = c.estimate;
   est["format"] = c.estimate_format;

@@ -42,7 +42,10 @@ struct ReportContext {
   std::optional<size_t> rtk_rows_not_fixed;
   std::optional<Vec3> origin_lla;  // latitude deg, longitude deg, altitude m
   Vec3 p_b_point = Vec3::Zero();
+  std::string reference_format;
+  std::string reference_time_unit;
   std::optional<Vec3> groundtruth_offset_m;
+  std::optional<double> groundtruth_offset_residual_m;
   Sim3 alignment;
   std::string fit_window;
   double fit_t_start_s = 0.0;

@@ -95,6 +95,21 @@ TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
   EXPECT_TRUE(fs::exists(r.metrics_json));
   EXPECT_TRUE(fs::exists(r.errors_csv));
   EXPECT_TRUE(fs::exists(r.table_md));
+
+  // E is centred on the first RTK fix, the antenna at t = 0, so the ground truth's ENU world is
+  // shifted by minus that antenna position. rtk0/data.csv stores the altitude to 1 mm (6
+  // significant digits), which bounds the error of that origin; the tangent planes being 0.2 m
+  // apart rotates them by ~3e-8 rad, negligible.
+  const YAML::Node j = YAML::LoadFile(r.metrics_json);
+  const Vec3 offset(j["reference"]["groundtruth_offset_enu_m"]["x"].as<double>(),
+                    j["reference"]["groundtruth_offset_enu_m"]["y"].as<double>(),
+                    j["reference"]["groundtruth_offset_enu_m"]["z"].as<double>());
+  EXPECT_LT((offset + test::truthAttitude(0.0) * test::kLeverArm).norm(), 1e-3);
+  EXPECT_LT(j["reference"]["groundtruth_offset_residual_m"].as<double>(), kInterpTolM);
+  EXPECT_EQ(j["reference"]["rtk_rows_skipped_not_fixed"].as<int>(), 0);
+  EXPECT_EQ(j["association"]["rows_outside_reference"].as<int>(), 0);
+  // The 2 s window moves ~0.9 m (RMS spread 0.27 m), under the 0.3 m of a trustworthy yaw.
+  EXPECT_EQ(j["alignment"]["yaw_from"].as<std::string>(), "reference_attitude");
 }
 
 YAML::Node readMetrics(const EvalResult& r) { return YAML::LoadFile(r.metrics_json); }
@@ -208,13 +223,13 @@ TEST(Evaluate, InitWindowOptionOverridesAndIsSecondsFromTheStart) {
   EXPECT_NEAR(m.long_term.final_drift_m, e.final_error.norm(), kInterpTolM);
 }
 
-TEST(Evaluate, PosYawTakesYawFromReferenceAttitudeWhenPositionsBarelyMove) {
+TEST(Evaluate, PosYawFromPositionsAlone) {
   const std::string dir = testDir();
   test::writeFixture(dir);
   EvalOptions o = datasetOptions(dir);
-  o.params.posyaw_min_spread_m = 1e3;  // every window counts as "vertical"
+  o.params.posyaw_min_spread_m = 0.0;  // always fit the yaw on positions
   const EvalResult r = evaluateRun(o);
-  EXPECT_EQ(readMetrics(r)["alignment"]["yaw_from"].as<std::string>(), "reference_attitude");
+  EXPECT_EQ(readMetrics(r)["alignment"]["yaw_from"].as<std::string>(), "positions");
   EXPECT_LT(r.metrics.init_window->translation_m->norm, kInterpTolM);
   const Expected e = expectedDrift(test::kWindowStartS);
   EXPECT_NEAR(r.metrics.long_term.final_drift_m, e.final_error.norm(), kInterpTolM);
@@ -267,6 +282,8 @@ TEST(Evaluate, Se3AndSim3ApeMatchAHandComputationOnPlainFiles) {
   EXPECT_EQ(j["alignment"]["scale"].as<double>(), 1.0);
   EXPECT_EQ(j["estimate"]["time_unit"].as<std::string>(), "s");
   EXPECT_EQ(j["estimate"]["format"].as<std::string>(), "tum");
+  EXPECT_EQ(j["reference"]["format"].as<std::string>(), "tum");
+  EXPECT_EQ(j["reference"]["time_unit"].as<std::string>(), "s");
   EXPECT_EQ(r.out_dir, dir + "/eval");
   // sim3 shrinks the estimate: Umeyama's s = trace(D S) / var(src) = 2 / (2 + eps^2) (the
   // corners have |p|^2 = 2, the offsets add eps^2 to the variance but nothing to the
