@@ -19,7 +19,8 @@ using test::FixtureOptions;
 
 // RTK is interpolated linearly between 10 Hz fixes of a curved path: the chord error is at most
 // |a| dt^2 / 8 = 0.2 m/s^2 * 0.01 s^2 / 8 = 2.5e-4 m (plus the lever arm swinging at 0.05 rad/s:
-// 0.2 m * (0.005 rad)^2 / 8, negligible). 1e-3 m bounds it with margin.
+// 0.2 m * (0.005 rad)^2 / 8, negligible), and rtk0/data.csv rounds altitudes to 1 mm (+-0.5 mm).
+// 1e-3 m bounds their sum.
 constexpr double kInterpTolM = 1e-3;
 
 std::string testDir() { return test::freshTestDir("hvio_eval_"); }
