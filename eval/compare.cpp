@@ -21,17 +21,18 @@ using Getter = std::optional<double> CompareValues::*;
 struct Column {
   const char* csv_name;
   const char* md_name;
+  const char* unit;
   Getter value;
 };
 
 const std::vector<Column>& columns() {
   static const std::vector<Column> kColumns = {
-      {"init_rmse_x_m", "init RMSE x [m]", &CompareValues::init_rmse_x_m},
-      {"init_rmse_y_m", "init RMSE y [m]", &CompareValues::init_rmse_y_m},
-      {"init_rmse_z_m", "init RMSE z [m]", &CompareValues::init_rmse_z_m},
-      {"ate_rmse_m", "ATE [m]", &CompareValues::ate_rmse_m},
-      {"drift_percent", "drift [%]", &CompareValues::drift_percent},
-      {"max_abs_error_m", "max error [m]", &CompareValues::max_abs_error_m},
+      {"init_rmse_x_m", "init RMSE x", " [m]", &CompareValues::init_rmse_x_m},
+      {"init_rmse_y_m", "init RMSE y", " [m]", &CompareValues::init_rmse_y_m},
+      {"init_rmse_z_m", "init RMSE z", " [m]", &CompareValues::init_rmse_z_m},
+      {"ate_rmse_m", "ATE", " [m]", &CompareValues::ate_rmse_m},
+      {"drift_percent", "drift", " [% of distance]", &CompareValues::drift_percent},
+      {"max_abs_error_m", "max error", " [m]", &CompareValues::max_abs_error_m},
   };
   return kColumns;
 }
@@ -82,9 +83,9 @@ std::vector<std::optional<double>> changes(const CompareRow& row, const CompareR
 
 // A markdown table header: the given columns around the metric columns.
 void writeMdHeader(std::ostream& out, const std::vector<std::string>& before,
-                   const std::vector<std::string>& after) {
+                   const std::vector<std::string>& after, bool units) {
   std::vector<std::string> names = before;
-  for (const Column& c : columns()) names.push_back(c.md_name);
+  for (const Column& c : columns()) names.push_back(std::string(c.md_name) + (units ? c.unit : ""));
   names.insert(names.end(), after.begin(), after.end());
   out << '|';
   for (const std::string& n : names) out << ' ' << n << " |";
@@ -96,7 +97,7 @@ void writeMdHeader(std::ostream& out, const std::vector<std::string>& before,
 void writeChanges(std::ostream& out, const std::vector<CompareRow>& rows,
                   const std::map<std::string, const CompareRow*>& base, const std::string& first) {
   out << "\n## Change vs " << first << " (negative: smaller error than " << first << ")\n\n";
-  writeMdHeader(out, {"dataset", "config"}, {});
+  writeMdHeader(out, {"dataset", "config"}, {}, false);
   std::vector<std::string> sentences;
   for (const CompareRow& r : rows) {
     if (r.config == first) continue;
@@ -121,7 +122,7 @@ void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
   const std::string first = rows.empty() ? "" : rows.front().config;
   out << "# Comparison\n\n";
   writeMdHeader(out, {"dataset", "config", "status", "initialized", "init time [s]"},
-                {"real-time factor"});
+                {"real-time factor"}, true);
   for (const CompareRow& r : rows) {
     const CompareValues v = compareValues(r.metrics);
     out << "| " << r.dataset << " | " << r.config << " | " << status(r) << " | "
