@@ -1,12 +1,9 @@
-#include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/progress.h"
 #include "io/config.h"
 #include "sim/simulate.h"
 
@@ -28,29 +25,20 @@ void runSimulate(const SimulateOptions& options) {
     overrides.push_back("duration_s=" + std::to_string(options.duration_s));
   }
   overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
-  const Config config = Config::fromFile(options.scenario, overrides);
-  const sim::SimParams params = sim::loadSimParams(config.root());
-  config.checkAllKeysUsed();
-
-  // Progress only on a terminal, so that CI logs stay quiet.
-  const bool tty = isatty(fileno(stderr)) != 0;
-  const auto start = std::chrono::steady_clock::now();
-  std::function<void(size_t, size_t)> progress;
-  if (tty) {
-    progress = [start](size_t done, size_t total) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double rate = done / std::max(elapsed, 1e-9);
-      std::fprintf(stderr, "\rsimulate: %zu/%zu frames, %.1f frames/s, ETA %.0f s   ", done, total,
-                   rate, (total - done) / std::max(rate, 1e-9));
-      if (done == total) std::fprintf(stderr, "\n");
-    };
-  }
-  sim::simulate(params, options.out, progress);
+  simulateScenario(options.scenario, overrides, options.out);
   std::cout << options.out << "\n";
 }
 
 }  // namespace
+
+void simulateScenario(const std::string& scenario, const std::vector<std::string>& overrides,
+                      const std::string& out_dir) {
+  const Config config = Config::fromFile(scenario, overrides);
+  const sim::SimParams params = sim::loadSimParams(config.root());
+  config.checkAllKeysUsed();
+  Progress progress("simulate", "frames");
+  sim::simulate(params, out_dir, progress.callback());
+}
 
 void addSimulateCommand(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();

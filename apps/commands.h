@@ -2,6 +2,9 @@
 // Callbacks throw hvio::InputError for bad input; main() turns it into exit code 2.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include <CLI/CLI.hpp>
 
 namespace hvio::app {
@@ -12,6 +15,9 @@ struct NotImplemented {
 };
 
 void addSimulateCommand(CLI::App& app);
+// What `hvio simulate` does: scenario config + overrides -> ASL dataset in out_dir.
+void simulateScenario(const std::string& scenario, const std::vector<std::string>& overrides,
+                      const std::string& out_dir);
 void addRunCommand(CLI::App& app);
 void addEvalCommand(CLI::App& app);
 void addCompareCommand(CLI::App& app);
