@@ -10,8 +10,6 @@
 
 #include <spdlog/spdlog.h>
 
-extern char** environ;
-
 namespace hvio::eval {
 
 int runProcess(const std::vector<std::string>& argv, bool discard_output) {

@@ -12,7 +12,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string testDir() {
-  const std::string dir = test::freshTestDir("hvio_cli_");
+  std::string dir = test::freshTestDir("hvio_cli_");
   test::writeFixture(dir);
   return dir;
 }

@@ -105,7 +105,7 @@ TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
 // A stand-in for `hvio run`: copies a prepared run into --out, fails for configs named *bad*,
 // and records its arguments.
 std::string fakeRun(const std::string& dir, const std::string& prepared_run) {
-  const std::string path = dir + "/fake_hvio";
+  std::string path = dir + "/fake_hvio";
   std::ofstream(path) << "#!/bin/sh\n"
                          "echo \"$@\" >> '"
                       << dir

@@ -259,7 +259,7 @@ void writeSquarePair(const std::string& dir, double eps) {
     const double t = 100.0 + 0.1 * k;
     const Vec3 p = corners[k % 4];
     const Vec3 q = T_est_ref * (p + Vec3(0, 0, eps * sign[k % 4]));
-    const Quat qe = T_est_ref.quat();
+    const Quat& qe = T_est_ref.quat();
     ref << t << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << " 0 0 0 1\n";
     est << t << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << qe.x() << ' ' << qe.y()
         << ' ' << qe.z() << ' ' << qe.w() << '\n';

@@ -12,7 +12,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string writeFile(const std::string& name, const std::string& text) {
-  const std::string path = (fs::temp_directory_path() / ("hvio_traj_" + name)).string();
+  std::string path = (fs::temp_directory_path() / ("hvio_traj_" + name)).string();
   std::ofstream(path) << text;
   return path;
 }
