@@ -236,6 +236,37 @@ TEST(Evaluate, PosYawFromPositionsAlone) {
   EXPECT_NEAR(r.metrics.long_term.final_drift_m, e.final_error.norm(), kInterpTolM);
 }
 
+TEST(Evaluate, HeadingErrorIsANedYawErrorOfOppositeSign) {
+  // The estimate turned 2 deg anticlockwise (about ENU up) is 2 deg less NED yaw (clockwise
+  // about down), with roll and pitch untouched: R_n_b' = Rz_ned(-2 deg) R_n_b. The estimate is
+  // written in the simulator's ENU, which has E's axes (tangent planes 0.2 m apart differ by
+  // ~3e-8 rad), so align none keeps the rotation exact; the translation between them only moves
+  // positions.
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  const double delta = 2.0 * M_PI / 180.0;
+  std::vector<NavState> states = test::estimateStates();
+  for (NavState& s : states) {
+    const double t = nsToSeconds(s.t_ns - test::kT0Ns);
+    s.p_w_b = test::truthPosition(t);
+    s.q_w_b = Quat(Eigen::AngleAxisd(delta, Vec3::UnitZ())) * test::truthAttitude(t);
+  }
+  writeStateCsv(dir + "/run/trajectory.csv", states);
+  EvalOptions o = datasetOptions(dir);
+  o.align = AlignMethod::kNone;
+  const EvalResult r = evaluateRun(o);
+  const Metrics& m = r.metrics;
+  ASSERT_TRUE(m.init_window && m.init_window->euler_deg);
+  EXPECT_NEAR(m.init_window->euler_deg->z(), 2.0, 1e-6);
+  EXPECT_LT(m.init_window->euler_deg->x(), 1e-6);
+  EXPECT_LT(m.init_window->euler_deg->y(), 1e-6);
+  std::ifstream csv(r.errors_csv);
+  std::string line;
+  std::getline(csv, line);
+  std::getline(csv, line);
+  EXPECT_NEAR(std::stod(line.substr(line.find_last_of(',') + 1)), -2.0, 1e-6);  // e_yaw, signed
+}
+
 TEST(Evaluate, IgnoringTheLeverArmWouldShowUp) {
   // Guard on the fixture itself: the antenna swings by more than the tolerance, so the exact
   // init-window result above depends on applying the lever arm.
