@@ -31,9 +31,6 @@ RunInfo readRunJson(const std::string& path) {
   RunInfo info;
   info.path = path;
   info.real_time_factor = optionalField<double>(root, "real_time_factor", path, "");
-  if (present(root, "phases") && root["phases"].IsSequence() && root["phases"].size() > 0) {
-    info.t_start_ns = optionalField<int64_t>(root["phases"][0], "t_start_ns", path, "phases[0].");
-  }
   if (!present(root, "init")) return info;
   const YAML::Node init = root["init"];
   info.init_method = optionalField<std::string>(init, "method", path, "init.");

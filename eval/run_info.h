@@ -11,7 +11,6 @@ namespace hvio::eval {
 
 struct RunInfo {
   std::string path;
-  std::optional<int64_t> t_start_ns;  // first phase start
   std::optional<std::string> init_method;
   std::optional<bool> init_success;
   std::optional<int64_t> init_t_ns;

@@ -234,6 +234,12 @@ TEST(Compare, BadOptionsAreInputErrors) {
   o = options(dir);
   o.datasets.clear();
   EXPECT_THROW(runComparison(o), InputError);
+  o = options(dir);
+  o.out_dir.clear();
+  EXPECT_THROW(runComparison(o), InputError);
+  o = options(dir);
+  o.out_dir = dir + "/good.yaml/out";  // below a file
+  EXPECT_THROW(runComparison(o), InputError);
 }
 
 }  // namespace

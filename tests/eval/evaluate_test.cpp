@@ -401,6 +401,61 @@ TEST(EvaluateBadInput, MissingFilesAndFolders) {
   expectInputError(EvalOptions{}, "--dataset", "");
 }
 
+TEST(EvaluateBadInput, BadRunJson) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  const std::string run_json = dir + "/run/run.json";
+  std::ofstream(run_json) << "{\"init\": {\"success\": \"maybe\"}}\n";
+  expectInputError(datasetOptions(dir), "run.json", "init.success");
+  std::ofstream(run_json) << "[1, 2]\n";
+  expectInputError(datasetOptions(dir), "run.json", "");
+  std::ofstream(run_json) << "{\"init\": {\n";
+  expectInputError(datasetOptions(dir), "run.json", "");
+  std::ofstream(run_json) << "{\"init\": {\"success\": true, \"window_t_start_ns\": 5, "
+                             "\"window_t_end_ns\": 4}}\n";
+  expectInputError(datasetOptions(dir), "run.json", "init.window_t_end_ns");
+  // Nulls are what the estimator writes when initialization failed: not an error.
+  std::ofstream(run_json) << "{\"init\": {\"success\": false, \"t_ns\": null, "
+                             "\"window_t_start_ns\": null, \"window_t_end_ns\": null}}\n";
+  const Metrics m = evaluateRun(datasetOptions(dir)).metrics;
+  EXPECT_FALSE(m.init_window);
+  EXPECT_EQ(m.initialized, std::optional<bool>(false));
+  EXPECT_FALSE(m.init_time_s);
+}
+
+TEST(EvaluateBadInput, UnwritableOutputFolder) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  std::ofstream(dir + "/a_file") << "x";
+  EvalOptions o = datasetOptions(dir);
+  o.out_dir = dir + "/a_file/eval";
+  expectInputError(o, "a_file", "--out");
+}
+
+TEST(EvaluateBadInput, TooFewPosesForUmeyama) {
+  const std::string dir = testDir();
+  fs::create_directories(dir);
+  std::ofstream(dir + "/ref.tum") << "1.0 0 0 0 0 0 0 1\n2.0 1 0 0 0 0 0 1\n";
+  std::ofstream(dir + "/est.tum") << "1.0 0 0 0 0 0 0 1\n2.0 1 0 0 0 0 0 1\n";
+  EvalOptions o;
+  o.reference_file = dir + "/ref.tum";
+  o.estimate_file = dir + "/est.tum";
+  o.plots = false;
+  o.align = AlignMethod::kSe3;
+  expectInputError(o, "est.tum", "--align");
+  o.align = AlignMethod::kNone;  // nothing to fit: two poses are enough
+  EXPECT_NEAR(evaluateRun(o).metrics.long_term.ate_m.norm, 0.0, 1e-12);
+}
+
+TEST(EvaluateBadInput, GroundTruthAndRtkWithoutCommonTime) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  std::vector<NavState> gt = test::truthStates(200.0);
+  for (NavState& s : gt) s.t_ns += secondsToNs(100.0);
+  writeStateCsv(dir + "/dataset/mav0/state_groundtruth_estimate0/data.csv", gt);
+  expectInputError(datasetOptions(dir), "state_groundtruth_estimate0", "timestamp");
+}
+
 TEST(EvaluateBadInput, BadInitWindow) {
   for (const std::string text : {"5:3", "a:b", "5", "-1:2", "1:2x", ":", "1:1", "nan:3"}) {
     try {
@@ -448,6 +503,21 @@ TEST(EvaluatePlots, PythonWithoutMatplotlibIsAWarning) {
   const EvalResult r = evaluateRun(o);
   EXPECT_TRUE(r.plots.pngs.empty());
   EXPECT_NE(r.plots.warning.find("cannot import matplotlib"), std::string::npos);
+}
+
+TEST(EvaluatePlots, MissingOrFailingScriptIsAWarning) {
+  const std::string dir = testDir();
+  test::writeFixture(dir);
+  EvalOptions o = datasetOptions(dir);
+  o.plots = true;
+  o.plot.script = dir + "/no_such_plot.py";
+  EXPECT_NE(evaluateRun(o).plots.warning.find("no_such_plot.py not found"), std::string::npos);
+  std::ofstream(dir + "/failing.py") << "import sys\nsys.exit(3)\n";
+  o.plot.script = dir + "/failing.py";
+  const EvalResult r = evaluateRun(o);
+  EXPECT_NE(r.plots.warning.find("exited with 3"), std::string::npos) << r.plots.warning;
+  EXPECT_TRUE(r.plots.pngs.empty());
+  EXPECT_TRUE(fs::exists(r.metrics_json));
 }
 
 TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
