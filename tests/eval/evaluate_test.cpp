@@ -25,6 +25,13 @@ constexpr double kInterpTolM = 1e-3;
 
 std::string testDir() { return test::freshTestDir("hvio_eval_"); }
 
+// A fresh test folder holding the fixture dataset and run.
+std::string fixtureDir(const FixtureOptions& options = {}) {
+  std::string dir = testDir();
+  test::writeFixture(dir, options);
+  return dir;
+}
+
 EvalOptions datasetOptions(const std::string& dir) {
   EvalOptions o;
   o.dataset_dir = dir + "/dataset";
@@ -53,8 +60,7 @@ Expected expectedDrift(double t_start_s) {
 }
 
 TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   const EvalResult r = evaluateRun(datasetOptions(dir));
   const Metrics& m = r.metrics;
 
@@ -116,8 +122,7 @@ TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
 YAML::Node readMetrics(const EvalResult& r) { return YAML::LoadFile(r.metrics_json); }
 
 TEST(Evaluate, NedReexpressesTheSameErrors) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   const Metrics enu = evaluateRun(o).metrics;
   o.frame = EvalFrame::kNed;
@@ -141,10 +146,9 @@ TEST(Evaluate, NedReexpressesTheSameErrors) {
 }
 
 TEST(Evaluate, WithoutGroundTruthVelocityAndAttitudeAreNullNotZero) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.groundtruth = false;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   ASSERT_TRUE(r.metrics.init_window);
   EXPECT_FALSE(r.metrics.init_window->velocity_mps);
@@ -158,10 +162,9 @@ TEST(Evaluate, WithoutGroundTruthVelocityAndAttitudeAreNullNotZero) {
 }
 
 TEST(Evaluate, GroundTruthAloneIsTheReferenceLikeEuroc) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.rtk = false;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   const Expected e = expectedDrift(test::kWindowStartS);
   // Ground truth holds every estimate time: no interpolation error at all.
@@ -171,11 +174,10 @@ TEST(Evaluate, GroundTruthAloneIsTheReferenceLikeEuroc) {
 }
 
 TEST(Evaluate, NotFixedRtkRowsAreSkippedCountedAndMakeAGap) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.float_from_s = 12.0;  // fixes 12.0 .. 13.0 s are float: 11.9 -> 13.1 is a 1.2 s gap
   f.float_to_s = 13.05;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   const YAML::Node j = readMetrics(r);
   EXPECT_EQ(j["reference"]["rtk_rows"].as<int>(), 301);
@@ -193,10 +195,9 @@ TEST(Evaluate, NotFixedRtkRowsAreSkippedCountedAndMakeAGap) {
 }
 
 TEST(Evaluate, WithoutRunJsonPosYawUsesTheFirstSecondsAndSaysSo) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.run_json = false;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   EXPECT_FALSE(r.metrics.init_window);
   EXPECT_FALSE(r.metrics.initialized);
@@ -210,10 +211,9 @@ TEST(Evaluate, WithoutRunJsonPosYawUsesTheFirstSecondsAndSaysSo) {
 }
 
 TEST(Evaluate, InitWindowOptionOverridesAndIsSecondsFromTheStart) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.run_json = false;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   EvalOptions o = datasetOptions(dir);
   o.init_window = parseTimeWindow("4.5:6.5", "--init-window");  // = run.json's window
   const Metrics m = evaluateRun(o).metrics;
@@ -225,8 +225,7 @@ TEST(Evaluate, InitWindowOptionOverridesAndIsSecondsFromTheStart) {
 }
 
 TEST(Evaluate, PosYawFromPositionsAlone) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.params.posyaw_min_spread_m = 0.0;  // always fit the yaw on positions
   const EvalResult r = evaluateRun(o);
@@ -242,8 +241,7 @@ TEST(Evaluate, HeadingErrorIsANedYawErrorOfOppositeSign) {
   // written in the simulator's ENU, which has E's axes (tangent planes 0.2 m apart differ by
   // ~3e-8 rad), so align none keeps the rotation exact; the translation between them only moves
   // positions.
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   const double delta = 2.0 * M_PI / 180.0;
   std::vector<NavState> states = test::estimateStates();
   for (NavState& s : states) {
@@ -345,16 +343,14 @@ void expectInputError(const EvalOptions& o, const std::string& file_part,
 }
 
 TEST(EvaluateBadInput, EmptyRun) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   std::ofstream(dir + "/run/trajectory.csv") << "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n";
   expectInputError(datasetOptions(dir), "trajectory.csv", "");
   EXPECT_FALSE(fs::exists(dir + "/run/eval/metrics.json"));
 }
 
 TEST(EvaluateBadInput, NoTimeOverlap) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   std::vector<NavState> late = test::estimateStates();
   for (NavState& s : late) s.t_ns += secondsToNs(1000.0);
   writeStateCsv(dir + "/run/trajectory.csv", late);
@@ -362,8 +358,7 @@ TEST(EvaluateBadInput, NoTimeOverlap) {
 }
 
 TEST(EvaluateBadInput, NonFiniteRow) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   std::ofstream(dir + "/run/trajectory.csv", std::ios::app)
       << "2000000000000000,1,inf,0,1,0,0,0,0,0,0,0,0,0,0,0,0\n";
   try {
@@ -376,8 +371,7 @@ TEST(EvaluateBadInput, NonFiniteRow) {
 }
 
 TEST(EvaluateBadInput, MissingFilesAndFolders) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.run_dir = dir + "/no_such_run";
   expectInputError(o, "no_such_run", "--run");
@@ -402,8 +396,7 @@ TEST(EvaluateBadInput, MissingFilesAndFolders) {
 }
 
 TEST(EvaluateBadInput, BadRunJson) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   const std::string run_json = dir + "/run/run.json";
   std::ofstream(run_json) << "{\"init\": {\"success\": \"maybe\"}}\n";
   expectInputError(datasetOptions(dir), "run.json", "init.success");
@@ -424,8 +417,7 @@ TEST(EvaluateBadInput, BadRunJson) {
 }
 
 TEST(EvaluateBadInput, UnwritableOutputFolder) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   std::ofstream(dir + "/a_file") << "x";
   EvalOptions o = datasetOptions(dir);
   o.out_dir = dir + "/a_file/eval";
@@ -448,8 +440,7 @@ TEST(EvaluateBadInput, TooFewPosesForUmeyama) {
 }
 
 TEST(EvaluateBadInput, GroundTruthAndRtkWithoutCommonTime) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   std::vector<NavState> gt = test::truthStates(200.0);
   for (NavState& s : gt) s.t_ns += secondsToNs(100.0);
   writeStateCsv(dir + "/dataset/mav0/state_groundtruth_estimate0/data.csv", gt);
@@ -470,16 +461,14 @@ TEST(EvaluateBadInput, BadInitWindow) {
   EXPECT_EQ(w.t_start_s, 0.0);
   EXPECT_EQ(w.t_end_s, 2.5);
   // A window after the data leaves nothing to evaluate.
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.init_window = parseTimeWindow("100:200", "--init-window");
   expectInputError(o, "--init-window", "");
 }
 
 TEST(EvaluatePlots, MissingPythonIsAWarningAndEverythingElseIsWritten) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.plots = true;
   o.plot.python = "/no/such/python3";
@@ -491,8 +480,7 @@ TEST(EvaluatePlots, MissingPythonIsAWarningAndEverythingElseIsWritten) {
 }
 
 TEST(EvaluatePlots, PythonWithoutMatplotlibIsAWarning) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   fs::create_directories(dir + "/bin");
   // An interpreter that fails every import, like the pyenv python3 first on PATH here.
   std::ofstream(dir + "/bin/python3") << "#!/bin/sh\nexit 1\n";
@@ -506,8 +494,7 @@ TEST(EvaluatePlots, PythonWithoutMatplotlibIsAWarning) {
 }
 
 TEST(EvaluatePlots, MissingOrFailingScriptIsAWarning) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.plots = true;
   o.plot.script = dir + "/no_such_plot.py";
@@ -521,8 +508,7 @@ TEST(EvaluatePlots, MissingOrFailingScriptIsAWarning) {
 }
 
 TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.plots = true;
   const EvalResult r = evaluateRun(o);
