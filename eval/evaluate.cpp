@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <iomanip>
 
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
@@ -519,6 +518,8 @@ EvalResult evaluateRun(const EvalOptions& options) {
   context.fit_t_end_s = nsToSeconds(fit.t_end_ns - t0_ns);
   context.fit_pairs = fit.pairs;
   context.yaw_from = fit.yaw_from;
+  if (options.align == AlignMethod::kPosYaw)
+    context.fit_horizontal_spread_m = fit.horizontal_spread_m;
 
   result.errors_csv = (fs::path(result.out_dir) / "errors.csv").string();
   result.table_md = (fs::path(result.out_dir) / "table.md").string();

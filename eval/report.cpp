@@ -205,6 +205,7 @@ void writeMetricsJson(const std::string& path, const Metrics& m, const ReportCon
   al["fit_t_end"] = c.fit_t_end_s;
   al["fit_poses"] = c.fit_pairs;
   al["yaw_from"] = c.yaw_from.empty() ? Json() : Json(c.yaw_from);
+  al["fit_horizontal_spread_m"] = c.fit_horizontal_spread_m;
   al["scale"] = c.alignment.scale;
   Json& rot = al["rotation_enu_from_estimate"];
   rot = Json::array();

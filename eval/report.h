@@ -52,6 +52,7 @@ struct ReportContext {
   double fit_t_end_s = 0.0;
   size_t fit_pairs = 0;
   std::string yaw_from;
+  std::optional<double> fit_horizontal_spread_m;  // posyaw only
 };
 
 void writeErrorsCsv(const std::string& path, const std::vector<ErrorRow>& rows);
