@@ -71,7 +71,9 @@ struct Fit {
 int64_t maxGapNs(const EvalParams& params) { return secondsToNs(params.max_gap_s); }
 
 // Ground truth is taken as ENU (the simulator's world), so it differs from E by a translation:
-// the mean offset between the RTK antenna and the antenna the ground truth predicts.
+// the mean offset between the RTK antenna and the antenna the ground truth predicts. With RTK
+// only the ground truth's attitude and velocity are used, which the translation does not touch;
+// the fit's residual checks the assumption (a rotated or scaled ground truth leaves metres).
 void attachGroundTruth(Reference* ref, Trajectory gt, const std::string& gt_path,
                        int64_t max_gap_ns) {
   if (ref->rtk) {

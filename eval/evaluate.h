@@ -4,8 +4,8 @@
 // first RTK-fixed sample; F = the output frame, ENU or NED):
 //  1. Reference: RTK-fixed antenna positions p_E_a (GeographicLib LocalCartesian), else the
 //     ground-truth body positions; state_groundtruth_estimate0 (the simulator's ENU world)
-//     gives attitude and velocity, moved into E by the translation that best maps its antenna
-//     track onto the RTK track (zero without RTK).
+//     gives attitude and velocity (its positions are moved into E by the translation that best
+//     maps its antenna track onto the RTK track; the residual checks that it is ENU).
 //  2. Association: the reference is interpolated at every estimate time (linear position, slerp
 //     attitude) when the two bracketing reference samples are at most max_gap_s apart.
 //  3. Alignment T_E_w, fitted on the point the reference measures: the estimate's antenna
