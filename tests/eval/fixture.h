@@ -10,6 +10,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <GeographicLib/LocalCartesian.hpp>
 
 #include "core/lie.h"
@@ -86,11 +88,13 @@ inline std::vector<NavState> estimateStates() {
   return states;
 }
 
-// An empty folder under the temp dir named after the running test (tests run in parallel).
+// An empty folder under the temp dir named after the running test and this process (tests run
+// in parallel, possibly from several checkouts at once).
 inline std::string freshTestDir(const std::string& prefix) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    (prefix + info->test_suite_name() + "_" + info->name());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      (prefix + info->test_suite_name() + "_" + info->name() + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

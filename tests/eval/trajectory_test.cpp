@@ -6,13 +6,14 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "eval/fixture.h"
 
 namespace hvio::eval {
 namespace {
 namespace fs = std::filesystem;
 
 std::string writeFile(const std::string& name, const std::string& text) {
-  std::string path = (fs::temp_directory_path() / ("hvio_traj_" + name)).string();
+  std::string path = test::freshTestDir("hvio_traj_") + "/" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -87,7 +88,7 @@ TEST(TrajectoryFile, EmptyAndHeaderOnlyFilesAreErrors) {
 }
 
 TEST(TrajectoryFile, MissingFileIsAnError) {
-  expectInputError((fs::temp_directory_path() / "hvio_traj_does_not_exist.txt").string(), 0, "");
+  expectInputError(test::freshTestDir("hvio_traj_") + "/does_not_exist.txt", 0, "");
 }
 
 TEST(TrajectoryFile, TimeMustIncrease) {
