@@ -13,7 +13,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string writeFile(const std::string& name, const std::string& text) {
-  std::string path = test::freshTestDir("hvio_traj_") + "/" + name;
+  const std::string dir = test::testDirName("hvio_traj_");
+  fs::create_directories(dir);
+  std::string path = dir + "/" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -88,7 +90,7 @@ TEST(TrajectoryFile, EmptyAndHeaderOnlyFilesAreErrors) {
 }
 
 TEST(TrajectoryFile, MissingFileIsAnError) {
-  expectInputError(test::freshTestDir("hvio_traj_") + "/does_not_exist.txt", 0, "");
+  expectInputError(test::testDirName("hvio_traj_") + "/does_not_exist.txt", 0, "");
 }
 
 TEST(TrajectoryFile, TimeMustIncrease) {
