@@ -409,6 +409,44 @@ void addRunInfo(Metrics* m, const std::optional<RunInfo>& run, int64_t t0_ns) {
   }
 }
 
+ReportContext reportContext(const EvalOptions& options, const Inputs& in, const Association& a,
+                            const Fit& fit, int64_t t0_ns) {
+  ReportContext context;
+  context.reference = in.reference.position_source;
+  context.attitude_reference = in.reference.states_source;
+  context.estimate = in.estimate.path;
+  context.estimate_format = toString(in.estimate.format);
+  context.estimate_time_unit = toString(in.estimate.time_unit);
+  context.t0_ns = t0_ns;
+  context.max_gap_s = options.params.max_gap_s;
+  context.estimate_rows = in.estimate.trajectory.size();
+  context.associated_rows = a.pairs.size();
+  context.rows_outside_reference = a.outside;
+  context.rows_in_gaps = a.gap;
+  if (in.reference.rtk) {
+    context.rtk_rows = in.reference.rtk->rows_total;
+    context.rtk_rows_not_fixed = in.reference.rtk->rows_not_fixed;
+    context.origin_lla =
+        Vec3(in.reference.rtk->origin_latitude_deg, in.reference.rtk->origin_longitude_deg,
+             in.reference.rtk->origin_altitude_m);
+  }
+  context.p_b_point = in.reference.p_b_point;
+  context.groundtruth_offset_m = in.reference.groundtruth_offset_m;
+  context.groundtruth_offset_residual_m = in.reference.groundtruth_offset_residual_m;
+  context.reference_format = in.reference.format;
+  context.reference_time_unit = in.reference.time_unit;
+  context.alignment = fit.T_E_w;
+  context.fit_window = fit.window_source;
+  context.fit_t_start_s = nsToSeconds(fit.t_start_ns - t0_ns);
+  context.fit_t_end_s = nsToSeconds(fit.t_end_ns - t0_ns);
+  context.fit_pairs = fit.pairs;
+  context.yaw_from = fit.yaw_from;
+  if (options.align == AlignMethod::kPosYaw) {
+    context.fit_horizontal_spread_m = fit.horizontal_spread_m;
+  }
+  return context;
+}
+
 }  // namespace
 
 TimeWindow parseTimeWindow(const std::string& text, const std::string& field) {
@@ -490,39 +528,7 @@ EvalResult evaluateRun(const EvalOptions& options) {
   if (ec || !fs::is_directory(result.out_dir)) {
     throw InputError(result.out_dir, 0, "--out", "cannot create the output folder");
   }
-  ReportContext context;
-  context.reference = in.reference.position_source;
-  context.attitude_reference = in.reference.states_source;
-  context.estimate = in.estimate.path;
-  context.estimate_format = toString(in.estimate.format);
-  context.estimate_time_unit = toString(in.estimate.time_unit);
-  context.t0_ns = t0_ns;
-  context.max_gap_s = options.params.max_gap_s;
-  context.estimate_rows = est.size();
-  context.associated_rows = a.pairs.size();
-  context.rows_outside_reference = a.outside;
-  context.rows_in_gaps = a.gap;
-  if (in.reference.rtk) {
-    context.rtk_rows = in.reference.rtk->rows_total;
-    context.rtk_rows_not_fixed = in.reference.rtk->rows_not_fixed;
-    context.origin_lla =
-        Vec3(in.reference.rtk->origin_latitude_deg, in.reference.rtk->origin_longitude_deg,
-             in.reference.rtk->origin_altitude_m);
-  }
-  context.p_b_point = in.reference.p_b_point;
-  context.groundtruth_offset_m = in.reference.groundtruth_offset_m;
-  context.groundtruth_offset_residual_m = in.reference.groundtruth_offset_residual_m;
-  context.reference_format = in.reference.format;
-  context.reference_time_unit = in.reference.time_unit;
-  context.alignment = fit.T_E_w;
-  context.fit_window = fit.window_source;
-  context.fit_t_start_s = nsToSeconds(fit.t_start_ns - t0_ns);
-  context.fit_t_end_s = nsToSeconds(fit.t_end_ns - t0_ns);
-  context.fit_pairs = fit.pairs;
-  context.yaw_from = fit.yaw_from;
-  if (options.align == AlignMethod::kPosYaw)
-    context.fit_horizontal_spread_m = fit.horizontal_spread_m;
-
+  const ReportContext context = reportContext(options, in, a, fit, t0_ns);
   result.errors_csv = (fs::path(result.out_dir) / "errors.csv").string();
   result.table_md = (fs::path(result.out_dir) / "table.md").string();
   result.metrics_json = (fs::path(result.out_dir) / "metrics.json").string();
