@@ -142,11 +142,7 @@ def plot_init_errors(out_dir, e, metrics):
 
 def plot_indicator(out_dir, run_json):
     """Fig. 9: per-feature homography reprojection indicator (paper eq. 21)."""
-    if not run_json or not os.path.exists(run_json):
-        return
-    with open(run_json) as f:
-        run = json.load(f)
-    values = (run.get("init") or {}).get("homography_indicator") or []
+    values = indicator_values(run_json)
     if not values:
         return
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -183,6 +179,38 @@ def cmd_compare(args):
                              json.load(f)))
         plot_boxes(args.out_dir, d, runs)
         plot_overlay(args.out_dir, d, runs)
+    configs = []
+    for r in rows:
+        if r["config"] not in configs:
+            configs.append(r["config"])
+    for c in configs:
+        plot_indicator_per_dataset(args.out_dir, c, [r for r in rows if r["config"] == c])
+
+
+def indicator_values(run_json):
+    if not run_json or not os.path.exists(run_json):
+        return []
+    with open(run_json) as f:
+        run = json.load(f)
+    return (run.get("init") or {}).get("homography_indicator") or []
+
+
+def plot_indicator_per_dataset(out_dir, config, rows):
+    """Fig. 9 across scenes: the indicator of one config on every dataset."""
+    series = [(r["dataset"], indicator_values(os.path.join(r["run_dir"], "run.json")))
+              for r in rows]
+    series = [(d, v) for d, v in series if v]
+    if not series:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.hist([v for _, v in series], bins=30, label=["%s (%d)" % (d, len(v)) for d, v in series],
+            color=COLORS[:len(series)] if len(series) <= len(COLORS) else None)
+    ax.set_xlabel("homography indicator (eq. 21)")
+    ax.set_ylabel("features")
+    ax.set_title("Homography indicator at initialization, %s" % config)
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    save(fig, os.path.join(out_dir, "homography_indicator_%s.png" % config))
 
 
 def plot_boxes(out_dir, dataset, runs):

@@ -166,6 +166,22 @@ TEST(Compare, AFailedRunIsAFailedRowAndTheOthersAreStillWritten) {
   EXPECT_NE(md.find("| dataset | good | ok | yes |"), std::string::npos) << md;
 }
 
+TEST(Compare, PlotsPerDatasetAndPerConfig) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.eval.plots = true;
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  const CompareResult r = runComparison(o);
+  std::vector<std::string> names;
+  for (const std::string& p : r.plots.pngs) names.push_back(fs::path(p).filename().string());
+  // The failed "bad" config has no plots; "good" has the fixture's indicator values.
+  EXPECT_EQ(names, (std::vector<std::string>{"errors_position_dataset.png",
+                                             "homography_indicator_good.png",
+                                             "init_boxplots_dataset.png"}));
+  EXPECT_TRUE(fs::exists(dir + "/out/runs/dataset__good/eval/trajectory_top.png"));
+}
+
 TEST(Compare, EveryRunFailingStillWritesTheTables) {
   const std::string dir = testDir();
   test::writeFixture(dir + "/fx");
