@@ -105,7 +105,7 @@ TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
 // A stand-in for `hvio run`: copies a prepared run into --out, fails for configs named *bad*,
 // and records its arguments.
 std::string fakeRun(const std::string& dir, const std::string& prepared_run) {
-  const std::string path = dir + "/fake_hvio";
+  std::string path = dir + "/fake_hvio";
   std::ofstream(path) << "#!/bin/sh\n"
                          "echo \"$@\" >> '"
                       << dir
@@ -164,6 +164,22 @@ TEST(Compare, AFailedRunIsAFailedRowAndTheOthersAreStillWritten) {
   const std::string md = readAll(r.compare_md);
   EXPECT_NE(md.find("| dataset | bad | failed |"), std::string::npos) << md;
   EXPECT_NE(md.find("| dataset | good | ok | yes |"), std::string::npos) << md;
+}
+
+TEST(Compare, PlotsPerDatasetAndPerConfig) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.eval.plots = true;
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  const CompareResult r = runComparison(o);
+  std::vector<std::string> names;
+  for (const std::string& p : r.plots.pngs) names.push_back(fs::path(p).filename().string());
+  // The failed "bad" config has no plots; "good" has the fixture's indicator values.
+  EXPECT_EQ(names, (std::vector<std::string>{"errors_position_dataset.png",
+                                             "homography_indicator_good.png",
+                                             "init_boxplots_dataset.png"}));
+  EXPECT_TRUE(fs::exists(dir + "/out/runs/dataset__good/eval/trajectory_top.png"));
 }
 
 TEST(Compare, EveryRunFailingStillWritesTheTables) {
@@ -233,6 +249,12 @@ TEST(Compare, BadOptionsAreInputErrors) {
   EXPECT_THROW(runComparison(o), InputError);
   o = options(dir);
   o.datasets.clear();
+  EXPECT_THROW(runComparison(o), InputError);
+  o = options(dir);
+  o.out_dir.clear();
+  EXPECT_THROW(runComparison(o), InputError);
+  o = options(dir);
+  o.out_dir = dir + "/good.yaml/out";  // below a file
   EXPECT_THROW(runComparison(o), InputError);
 }
 

@@ -25,6 +25,13 @@ constexpr double kInterpTolM = 1e-3;
 
 std::string testDir() { return test::freshTestDir("hvio_eval_"); }
 
+// A fresh test folder holding the fixture dataset and run.
+std::string fixtureDir(const FixtureOptions& options = {}) {
+  std::string dir = testDir();
+  test::writeFixture(dir, options);
+  return dir;
+}
+
 EvalOptions datasetOptions(const std::string& dir) {
   EvalOptions o;
   o.dataset_dir = dir + "/dataset";
@@ -53,8 +60,7 @@ Expected expectedDrift(double t_start_s) {
 }
 
 TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   const EvalResult r = evaluateRun(datasetOptions(dir));
   const Metrics& m = r.metrics;
 
@@ -116,8 +122,7 @@ TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
 YAML::Node readMetrics(const EvalResult& r) { return YAML::LoadFile(r.metrics_json); }
 
 TEST(Evaluate, NedReexpressesTheSameErrors) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   const Metrics enu = evaluateRun(o).metrics;
   o.frame = EvalFrame::kNed;
@@ -141,10 +146,9 @@ TEST(Evaluate, NedReexpressesTheSameErrors) {
 }
 
 TEST(Evaluate, WithoutGroundTruthVelocityAndAttitudeAreNullNotZero) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.groundtruth = false;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   ASSERT_TRUE(r.metrics.init_window);
   EXPECT_FALSE(r.metrics.init_window->velocity_mps);
@@ -158,10 +162,9 @@ TEST(Evaluate, WithoutGroundTruthVelocityAndAttitudeAreNullNotZero) {
 }
 
 TEST(Evaluate, GroundTruthAloneIsTheReferenceLikeEuroc) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.rtk = false;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   const Expected e = expectedDrift(test::kWindowStartS);
   // Ground truth holds every estimate time: no interpolation error at all.
@@ -171,11 +174,10 @@ TEST(Evaluate, GroundTruthAloneIsTheReferenceLikeEuroc) {
 }
 
 TEST(Evaluate, NotFixedRtkRowsAreSkippedCountedAndMakeAGap) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.float_from_s = 12.0;  // fixes 12.0 .. 13.0 s are float: 11.9 -> 13.1 is a 1.2 s gap
   f.float_to_s = 13.05;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   const YAML::Node j = readMetrics(r);
   EXPECT_EQ(j["reference"]["rtk_rows"].as<int>(), 301);
@@ -193,10 +195,9 @@ TEST(Evaluate, NotFixedRtkRowsAreSkippedCountedAndMakeAGap) {
 }
 
 TEST(Evaluate, WithoutRunJsonPosYawUsesTheFirstSecondsAndSaysSo) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.run_json = false;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   EXPECT_FALSE(r.metrics.init_window);
   EXPECT_FALSE(r.metrics.initialized);
@@ -210,10 +211,9 @@ TEST(Evaluate, WithoutRunJsonPosYawUsesTheFirstSecondsAndSaysSo) {
 }
 
 TEST(Evaluate, InitWindowOptionOverridesAndIsSecondsFromTheStart) {
-  const std::string dir = testDir();
   FixtureOptions f;
   f.run_json = false;
-  test::writeFixture(dir, f);
+  const std::string dir = fixtureDir(f);
   EvalOptions o = datasetOptions(dir);
   o.init_window = parseTimeWindow("4.5:6.5", "--init-window");  // = run.json's window
   const Metrics m = evaluateRun(o).metrics;
@@ -225,8 +225,7 @@ TEST(Evaluate, InitWindowOptionOverridesAndIsSecondsFromTheStart) {
 }
 
 TEST(Evaluate, PosYawFromPositionsAlone) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.params.posyaw_min_spread_m = 0.0;  // always fit the yaw on positions
   const EvalResult r = evaluateRun(o);
@@ -234,6 +233,36 @@ TEST(Evaluate, PosYawFromPositionsAlone) {
   EXPECT_LT(r.metrics.init_window->translation_m->norm, kInterpTolM);
   const Expected e = expectedDrift(test::kWindowStartS);
   EXPECT_NEAR(r.metrics.long_term.final_drift_m, e.final_error.norm(), kInterpTolM);
+}
+
+TEST(Evaluate, HeadingErrorIsANedYawErrorOfOppositeSign) {
+  // The estimate turned 2 deg anticlockwise (about ENU up) is 2 deg less NED yaw (clockwise
+  // about down), with roll and pitch untouched: R_n_b' = Rz_ned(-2 deg) R_n_b. The estimate is
+  // written in the simulator's ENU, which has E's axes (tangent planes 0.2 m apart differ by
+  // ~3e-8 rad), so align none keeps the rotation exact; the translation between them only moves
+  // positions.
+  const std::string dir = fixtureDir();
+  const double delta = 2.0 * M_PI / 180.0;
+  std::vector<NavState> states = test::estimateStates();
+  for (NavState& s : states) {
+    const double t = nsToSeconds(s.t_ns - test::kT0Ns);
+    s.p_w_b = test::truthPosition(t);
+    s.q_w_b = Quat(Eigen::AngleAxisd(delta, Vec3::UnitZ())) * test::truthAttitude(t);
+  }
+  writeStateCsv(dir + "/run/trajectory.csv", states);
+  EvalOptions o = datasetOptions(dir);
+  o.align = AlignMethod::kNone;
+  const EvalResult r = evaluateRun(o);
+  const Metrics& m = r.metrics;
+  ASSERT_TRUE(m.init_window && m.init_window->euler_deg);
+  EXPECT_NEAR(m.init_window->euler_deg->z(), 2.0, 1e-6);
+  EXPECT_LT(m.init_window->euler_deg->x(), 1e-6);
+  EXPECT_LT(m.init_window->euler_deg->y(), 1e-6);
+  std::ifstream csv(r.errors_csv);
+  std::string line;
+  std::getline(csv, line);
+  std::getline(csv, line);
+  EXPECT_NEAR(std::stod(line.substr(line.find_last_of(',') + 1)), -2.0, 1e-6);  // e_yaw, signed
 }
 
 TEST(Evaluate, IgnoringTheLeverArmWouldShowUp) {
@@ -259,7 +288,7 @@ void writeSquarePair(const std::string& dir, double eps) {
     const double t = 100.0 + 0.1 * k;
     const Vec3 p = corners[k % 4];
     const Vec3 q = T_est_ref * (p + Vec3(0, 0, eps * sign[k % 4]));
-    const Quat qe = T_est_ref.quat();
+    const Quat& qe = T_est_ref.quat();
     ref << t << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << " 0 0 0 1\n";
     est << t << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << qe.x() << ' ' << qe.y()
         << ' ' << qe.z() << ' ' << qe.w() << '\n';
@@ -314,16 +343,14 @@ void expectInputError(const EvalOptions& o, const std::string& file_part,
 }
 
 TEST(EvaluateBadInput, EmptyRun) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   std::ofstream(dir + "/run/trajectory.csv") << "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n";
   expectInputError(datasetOptions(dir), "trajectory.csv", "");
   EXPECT_FALSE(fs::exists(dir + "/run/eval/metrics.json"));
 }
 
 TEST(EvaluateBadInput, NoTimeOverlap) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   std::vector<NavState> late = test::estimateStates();
   for (NavState& s : late) s.t_ns += secondsToNs(1000.0);
   writeStateCsv(dir + "/run/trajectory.csv", late);
@@ -331,8 +358,7 @@ TEST(EvaluateBadInput, NoTimeOverlap) {
 }
 
 TEST(EvaluateBadInput, NonFiniteRow) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   std::ofstream(dir + "/run/trajectory.csv", std::ios::app)
       << "2000000000000000,1,inf,0,1,0,0,0,0,0,0,0,0,0,0,0,0\n";
   try {
@@ -345,8 +371,7 @@ TEST(EvaluateBadInput, NonFiniteRow) {
 }
 
 TEST(EvaluateBadInput, MissingFilesAndFolders) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.run_dir = dir + "/no_such_run";
   expectInputError(o, "no_such_run", "--run");
@@ -370,6 +395,58 @@ TEST(EvaluateBadInput, MissingFilesAndFolders) {
   expectInputError(EvalOptions{}, "--dataset", "");
 }
 
+TEST(EvaluateBadInput, BadRunJson) {
+  const std::string dir = fixtureDir();
+  const std::string run_json = dir + "/run/run.json";
+  std::ofstream(run_json) << "{\"init\": {\"success\": \"maybe\"}}\n";
+  expectInputError(datasetOptions(dir), "run.json", "init.success");
+  std::ofstream(run_json) << "[1, 2]\n";
+  expectInputError(datasetOptions(dir), "run.json", "");
+  std::ofstream(run_json) << "{\"init\": {\n";
+  expectInputError(datasetOptions(dir), "run.json", "");
+  std::ofstream(run_json) << "{\"init\": {\"success\": true, \"window_t_start_ns\": 5, "
+                             "\"window_t_end_ns\": 4}}\n";
+  expectInputError(datasetOptions(dir), "run.json", "init.window_t_end_ns");
+  // Nulls are what the estimator writes when initialization failed: not an error.
+  std::ofstream(run_json) << "{\"init\": {\"success\": false, \"t_ns\": null, "
+                             "\"window_t_start_ns\": null, \"window_t_end_ns\": null}}\n";
+  const Metrics m = evaluateRun(datasetOptions(dir)).metrics;
+  EXPECT_FALSE(m.init_window);
+  EXPECT_EQ(m.initialized, std::optional<bool>(false));
+  EXPECT_FALSE(m.init_time_s);
+}
+
+TEST(EvaluateBadInput, UnwritableOutputFolder) {
+  const std::string dir = fixtureDir();
+  std::ofstream(dir + "/a_file") << "x";
+  EvalOptions o = datasetOptions(dir);
+  o.out_dir = dir + "/a_file/eval";
+  expectInputError(o, "a_file", "--out");
+}
+
+TEST(EvaluateBadInput, TooFewPosesForUmeyama) {
+  const std::string dir = testDir();
+  fs::create_directories(dir);
+  std::ofstream(dir + "/ref.tum") << "1.0 0 0 0 0 0 0 1\n2.0 1 0 0 0 0 0 1\n";
+  std::ofstream(dir + "/est.tum") << "1.0 0 0 0 0 0 0 1\n2.0 1 0 0 0 0 0 1\n";
+  EvalOptions o;
+  o.reference_file = dir + "/ref.tum";
+  o.estimate_file = dir + "/est.tum";
+  o.plots = false;
+  o.align = AlignMethod::kSe3;
+  expectInputError(o, "est.tum", "--align");
+  o.align = AlignMethod::kNone;  // nothing to fit: two poses are enough
+  EXPECT_NEAR(evaluateRun(o).metrics.long_term.ate_m.norm, 0.0, 1e-12);
+}
+
+TEST(EvaluateBadInput, GroundTruthAndRtkWithoutCommonTime) {
+  const std::string dir = fixtureDir();
+  std::vector<NavState> gt = test::truthStates(200.0);
+  for (NavState& s : gt) s.t_ns += secondsToNs(100.0);
+  writeStateCsv(dir + "/dataset/mav0/state_groundtruth_estimate0/data.csv", gt);
+  expectInputError(datasetOptions(dir), "state_groundtruth_estimate0", "timestamp");
+}
+
 TEST(EvaluateBadInput, BadInitWindow) {
   for (const std::string text : {"5:3", "a:b", "5", "-1:2", "1:2x", ":", "1:1", "nan:3"}) {
     try {
@@ -384,16 +461,14 @@ TEST(EvaluateBadInput, BadInitWindow) {
   EXPECT_EQ(w.t_start_s, 0.0);
   EXPECT_EQ(w.t_end_s, 2.5);
   // A window after the data leaves nothing to evaluate.
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.init_window = parseTimeWindow("100:200", "--init-window");
   expectInputError(o, "--init-window", "");
 }
 
 TEST(EvaluatePlots, MissingPythonIsAWarningAndEverythingElseIsWritten) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.plots = true;
   o.plot.python = "/no/such/python3";
@@ -405,8 +480,7 @@ TEST(EvaluatePlots, MissingPythonIsAWarningAndEverythingElseIsWritten) {
 }
 
 TEST(EvaluatePlots, PythonWithoutMatplotlibIsAWarning) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   fs::create_directories(dir + "/bin");
   // An interpreter that fails every import, like the pyenv python3 first on PATH here.
   std::ofstream(dir + "/bin/python3") << "#!/bin/sh\nexit 1\n";
@@ -419,9 +493,22 @@ TEST(EvaluatePlots, PythonWithoutMatplotlibIsAWarning) {
   EXPECT_NE(r.plots.warning.find("cannot import matplotlib"), std::string::npos);
 }
 
+TEST(EvaluatePlots, MissingOrFailingScriptIsAWarning) {
+  const std::string dir = fixtureDir();
+  EvalOptions o = datasetOptions(dir);
+  o.plots = true;
+  o.plot.script = dir + "/no_such_plot.py";
+  EXPECT_NE(evaluateRun(o).plots.warning.find("no_such_plot.py not found"), std::string::npos);
+  std::ofstream(dir + "/failing.py") << "import sys\nsys.exit(3)\n";
+  o.plot.script = dir + "/failing.py";
+  const EvalResult r = evaluateRun(o);
+  EXPECT_NE(r.plots.warning.find("exited with 3"), std::string::npos) << r.plots.warning;
+  EXPECT_TRUE(r.plots.pngs.empty());
+  EXPECT_TRUE(fs::exists(r.metrics_json));
+}
+
 TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
-  const std::string dir = testDir();
-  test::writeFixture(dir);
+  const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.plots = true;
   const EvalResult r = evaluateRun(o);

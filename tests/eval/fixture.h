@@ -10,6 +10,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <GeographicLib/LocalCartesian.hpp>
 
 #include "core/lie.h"
@@ -86,14 +88,20 @@ inline std::vector<NavState> estimateStates() {
   return states;
 }
 
-// An empty folder under the temp dir named after the running test (tests run in parallel).
-inline std::string freshTestDir(const std::string& prefix) {
+// An empty folder under the temp dir named after the running test and this process (tests run
+// in parallel, possibly from several checkouts at once).
+inline std::string testDirName(const std::string& prefix) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    (prefix + info->test_suite_name() + "_" + info->name());
+  return (std::filesystem::temp_directory_path() /
+          (prefix + info->test_suite_name() + "_" + info->name() + "_" + std::to_string(getpid())))
+      .string();
+}
+
+inline std::string freshTestDir(const std::string& prefix) {
+  const std::string dir = testDirName(prefix);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  return dir.string();
+  return dir;
 }
 
 struct FixtureOptions {
