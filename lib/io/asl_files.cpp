@@ -143,9 +143,10 @@ void writeRtkCsv(const std::string& path, const std::vector<RtkSample>& samples)
     out << "#timestamp [ns],latitude [deg],longitude [deg],altitude [m],fix,std_east [m],"
            "std_north [m],std_up [m]\n";
     for (const RtkSample& s : samples) {
-      out << s.t_ns << ',' << std::setprecision(12) << s.latitude_deg << ',' << s.longitude_deg
-          << ',' << std::setprecision(6) << s.altitude_m << ',' << s.fix << ',' << s.std_enu_m.x()
-          << ',' << s.std_enu_m.y() << ',' << s.std_enu_m.z() << '\n';
+      // 1e-10 deg is 0.01 mm on the ground; 0.1 mm in altitude, whatever the altitude.
+      out << s.t_ns << ',' << std::fixed << std::setprecision(10) << s.latitude_deg << ','
+          << s.longitude_deg << ',' << std::setprecision(4) << s.altitude_m << ',' << s.fix << ','
+          << s.std_enu_m.x() << ',' << s.std_enu_m.y() << ',' << s.std_enu_m.z() << '\n';
     }
   });
 }
