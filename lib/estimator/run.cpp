@@ -12,12 +12,33 @@
 
 namespace hvio::estimator {
 
+namespace {
+
+// The front end needs images of the calibrated size; a mismatch is bad input, not a crash.
+void checkFrameSize(const StereoFrame& frame, const Calibration& calib, const AslLayout& layout) {
+  const cv::Mat* images[2] = {&frame.left, &frame.right};
+  const CameraModel* models[2] = {&calib.cam0.model, &calib.cam1.model};
+  for (int cam = 0; cam < 2; ++cam) {
+    if (images[cam]->cols == models[cam]->width() && images[cam]->rows == models[cam]->height()) {
+      continue;
+    }
+    throw InputError(
+        layout.cam(cam) + "/sensor.yaml", 0, "resolution",
+        "is " + std::to_string(models[cam]->width()) + "x" + std::to_string(models[cam]->height()) +
+            " but the image at t = " + std::to_string(frame.t_ns) + " ns is " +
+            std::to_string(images[cam]->cols) + "x" + std::to_string(images[cam]->rows));
+  }
+}
+
+}  // namespace
+
 RunSummary runEstimator(const RunOptions& options, const ProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
   const Config config = Config::fromFile(options.config_file, options.overrides);
   const EstimatorParams params = loadEstimatorParams(config);
   config.checkAllKeysUsed();
   checkRunDirectory(options.out_dir);
+  const AslLayout layout(options.dataset_dir);
   std::unique_ptr<DataSource> source = openAslDataset(options.dataset_dir);
 
   Pipeline pipeline(params, source->calibration());
@@ -31,15 +52,17 @@ RunSummary runEstimator(const RunOptions& options, const ProgressFn& progress) {
       m = source->next();
     }
     if (!m) break;
+    const auto* frame = std::get_if<StereoFrame>(&*m);
+    if (frame) checkFrameSize(*frame, source->calibration(), layout);
     pipeline.process(*m);
-    if (std::holds_alternative<StereoFrame>(*m)) {
+    if (frame) {
       ++frames;
       if (progress) progress(frames, total);
     }
   }
   pipeline.finish();
   if (record.counts.imu_samples == 0) {
-    throw InputError(AslLayout(options.dataset_dir).imu() + "/data.csv", 0, "",
+    throw InputError(layout.imu() + "/data.csv", 0, "",
                      "no IMU samples: the estimator needs the IMU");
   }
   if (source->skipped().total() > 0) {

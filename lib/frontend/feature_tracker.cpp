@@ -53,26 +53,25 @@ FrameFeatures FeatureTracker::process(const StereoFrame& frame) {
   checkImage(frame.right, calibration_.cam1.model, "right");
   FrameFeatures out;
   out.t_ns = frame.t_ns;
-  Pyramid left = buildPyramid(frame.left, params_);
-  if (previous_left_) {
-    trackTemporal(left, nsToSeconds(frame.t_ns - previous_t_ns_), &out.stats);
-  }
+  buildPyramid(frame.left, params_, &left_);
+  if (has_previous_) trackTemporal(nsToSeconds(frame.t_ns - previous_t_ns_), &out.stats);
   detectNew(frame.left, &out.stats);
   out.features = tracks_;
-  matchStereo(left, frame.right, &out);
+  matchStereo(frame.right, &out);
   chooseKeyframe(&out);
   out.stats.coverage = coverage();
-  previous_left_ = std::move(left);
+  std::swap(previous_left_, left_);
+  has_previous_ = true;
   previous_t_ns_ = frame.t_ns;
   return out;
 }
 
-void FeatureTracker::trackTemporal(const Pyramid& left, double dt_s, FrameStats* stats) {
+void FeatureTracker::trackTemporal(double dt_s, FrameStats* stats) {
   std::vector<cv::Point2f> points;
   for (const FeatureObservation& f : tracks_) points.push_back(toPoint(f.uv_px));
   std::vector<cv::Point2f> tracked;
   const std::vector<bool> ok =
-      trackForwardBackward(*previous_left_, left, points, points, params_, &tracked);
+      trackForwardBackward(previous_left_, left_, points, points, params_, &tracked);
   const CameraModel& cam = calibration_.cam0.model;
   std::vector<FeatureObservation> kept;
   std::vector<Vec2> prev_xy;
@@ -124,13 +123,14 @@ void FeatureTracker::detectNew(const cv::Mat& left, FrameStats* stats) {
   std::stable_sort(
       tracks_.begin(), tracks_.end(),
       [](const FeatureObservation& a, const FeatureObservation& b) { return a.age > b.age; });
-  cv::Mat mask(left.size(), CV_8UC1, cv::Scalar(255));
+  mask_.create(left.size(), CV_8UC1);
+  mask_.setTo(cv::Scalar(255));
   const int radius = static_cast<int>(params_.min_distance_px);
   std::vector<FeatureObservation> kept;
   for (const FeatureObservation& f : tracks_) {
     const cv::Point p(static_cast<int>(f.uv_px.x()), static_cast<int>(f.uv_px.y()));
-    if (mask.at<uchar>(p) == 0) continue;
-    cv::circle(mask, p, radius, cv::Scalar(0), cv::FILLED);
+    if (mask_.at<uchar>(p) == 0) continue;
+    cv::circle(mask_, p, radius, cv::Scalar(0), cv::FILLED);
     kept.push_back(f);
   }
   stats->tracked = static_cast<int>(kept.size());
@@ -140,7 +140,7 @@ void FeatureTracker::detectNew(const cv::Mat& left, FrameStats* stats) {
   if (budget <= 0) return;
   std::vector<cv::Point2f> corners;
   cv::goodFeaturesToTrack(left, corners, budget, params_.quality_level, params_.min_distance_px,
-                          mask);
+                          mask_);
   const CameraModel& cam = calibration_.cam0.model;
   for (const cv::Point2f& c : corners) {
     FeatureObservation f;
@@ -152,8 +152,7 @@ void FeatureTracker::detectNew(const cv::Mat& left, FrameStats* stats) {
   stats->detected = static_cast<int>(corners.size());
 }
 
-void FeatureTracker::matchStereo(const Pyramid& left, const cv::Mat& right,
-                                 FrameFeatures* out) const {
+void FeatureTracker::matchStereo(const cv::Mat& right, FrameFeatures* out) {
   if (out->features.empty()) return;
   const CameraModel& cam1 = calibration_.cam1.model;
   std::vector<cv::Point2f> points;
@@ -165,10 +164,10 @@ void FeatureTracker::matchStereo(const Pyramid& left, const cv::Mat& right,
     cam1.project(R_c1_c0_ * Vec3(f.xy.x(), f.xy.y(), 1.0), &uv1);
     guess.push_back(toPoint(uv1));
   }
-  const Pyramid right_pyramid = buildPyramid(right, params_);
+  buildPyramid(right, params_, &right_);
   std::vector<cv::Point2f> matched;
   const std::vector<bool> ok =
-      trackForwardBackward(left, right_pyramid, points, guess, params_, &matched);
+      trackForwardBackward(left_, right_, points, guess, params_, &matched);
   for (size_t k = 0; k < ok.size(); ++k) {
     FeatureObservation& f = out->features[k];
     RightObservation r;

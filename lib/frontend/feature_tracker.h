@@ -4,7 +4,6 @@
 // epipolar and depth test from the calibrated T_c0_c1, persistent ids and keyframe choice.
 #pragma once
 
-#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -25,11 +24,11 @@ class FeatureTracker {
   FrameFeatures process(const StereoFrame& frame);
 
  private:
-  void trackTemporal(const Pyramid& left, double dt_s, FrameStats* stats);
+  void trackTemporal(double dt_s, FrameStats* stats);
   // Keeps the inliers of the fundamental matrix between prev_xy and the current tracks.
   void rejectWithRansac(const std::vector<Vec2>& prev_xy, FrameStats* stats);
   void detectNew(const cv::Mat& left, FrameStats* stats);
-  void matchStereo(const Pyramid& left, const cv::Mat& right, FrameFeatures* out) const;
+  void matchStereo(const cv::Mat& right, FrameFeatures* out);
   bool stereoConsistent(const Vec2& xy0, const Vec2& xy1) const;
   void chooseKeyframe(FrameFeatures* out);
   double coverage() const;
@@ -40,7 +39,13 @@ class FeatureTracker {
   Mat3 R_c1_c0_;
   Vec3 t_c1_c0_;
   Mat3 essential_c1_c0_;  // x1^T E x0 = 0 for undistorted normalized [x, y, 1]
-  std::optional<Pyramid> previous_left_;
+  // Pyramids of the current and previous left image and of the right image; kept as members so
+  // their buffers are reused from frame to frame.
+  Pyramid left_;
+  Pyramid previous_left_;
+  Pyramid right_;
+  cv::Mat mask_;
+  bool has_previous_ = false;
   int64_t previous_t_ns_ = 0;
   std::vector<FeatureObservation> tracks_;  // current features, right observations unset
   int64_t next_id_ = 0;

@@ -27,12 +27,11 @@ std::vector<uchar> runKlt(const Pyramid& from, const Pyramid& to,
 
 }  // namespace
 
-Pyramid buildPyramid(const cv::Mat& image, const FrontendParams& params) {
-  Pyramid p;
-  p.size = image.size();
-  cv::buildOpticalFlowPyramid(image, p.levels, cv::Size(params.klt_window_px, params.klt_window_px),
+void buildPyramid(const cv::Mat& image, const FrontendParams& params, Pyramid* pyramid) {
+  pyramid->size = image.size();
+  cv::buildOpticalFlowPyramid(image, pyramid->levels,
+                              cv::Size(params.klt_window_px, params.klt_window_px),
                               params.klt_pyramid_levels);
-  return p;
 }
 
 std::vector<bool> trackForwardBackward(const Pyramid& a, const Pyramid& b,

@@ -16,7 +16,9 @@ struct Pyramid {
   cv::Size size;
 };
 
-Pyramid buildPyramid(const cv::Mat& image, const FrontendParams& params);
+// Builds into *pyramid, reusing its buffers when the size is unchanged (no per-frame
+// allocation: at 1280x800 fresh buffers cost a quarter of the frame time in page faults).
+void buildPyramid(const cv::Mat& image, const FrontendParams& params, Pyramid* pyramid);
 
 // Tracks points from image a to image b starting at `guess` (same size as points). Returns, per
 // point, whether it was tracked, landed inside b and tracks back to within forward_backward_px;

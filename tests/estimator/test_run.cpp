@@ -154,6 +154,28 @@ TEST_F(RunTest, BadInputThrowsInputErrorAndWritesNothing) {
   EXPECT_EQ(test::readText(tmp_ / "run/precious.txt"), "keep me");
 }
 
+TEST_F(RunTest, ImagesOfAnotherSizeThanCalibratedAreBadInput) {
+  const std::string yaml = dataset() + "/mav0/cam1/sensor.yaml";
+  std::string text = test::readText(yaml);
+  const size_t at = text.find("resolution: [320, 200]");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 22, "resolution: [640, 400]");
+  test::writeText(yaml, text);
+  const InputError e = test::expectInputError([&] { runEstimator(options("run")); });
+  EXPECT_EQ(e.file(), dataset() + "/mav0/cam1/sensor.yaml");
+  EXPECT_EQ(e.field(), "resolution");
+  EXPECT_FALSE(fs::exists(tmp_ / "run"));
+}
+
+TEST_F(RunTest, ADatasetWithoutImuIsBadInput) {
+  test::writeText(dataset() + "/mav0/imu0/data.csv",
+                  "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+                  "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n");
+  const InputError e = test::expectInputError([&] { runEstimator(options("run")); });
+  EXPECT_EQ(e.file(), dataset() + "/mav0/imu0/data.csv");
+  EXPECT_FALSE(fs::exists(tmp_ / "run"));
+}
+
 // The command line maps InputError to exit code 2 and success to 0.
 int runCli(const std::string& args) {
   const std::string cmd = std::string(HVIO_BINARY) + " -q run " + args + " > /dev/null 2>&1";
