@@ -138,18 +138,16 @@ void FeatureTracker::detectNew(const cv::Mat& left, FrameStats* stats) {
 
   const int budget = params_.max_features - static_cast<int>(tracks_.size());
   if (budget <= 0) return;
-  std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(left, corners, budget, params_.quality_level, params_.min_distance_px,
-                          mask_);
+  detector_.detect(left, mask_, budget, params_.quality_level, params_.min_distance_px, &corners_);
   const CameraModel& cam = calibration_.cam0.model;
-  for (const cv::Point2f& c : corners) {
+  for (const cv::Point2f& c : corners_) {
     FeatureObservation f;
     f.id = next_id_++;
     f.uv_px = toVec(c);
     f.xy = cam.pixelToNormalized(f.uv_px);
     tracks_.push_back(f);
   }
-  stats->detected = static_cast<int>(corners.size());
+  stats->detected = static_cast<int>(corners_.size());
 }
 
 void FeatureTracker::matchStereo(const cv::Mat& right, FrameFeatures* out) {

@@ -9,6 +9,7 @@
 
 #include "core/calibration.h"
 #include "core/measurements.h"
+#include "frontend/corner_detector.h"
 #include "frontend/frame_features.h"
 #include "frontend/frontend_params.h"
 #include "frontend/klt.h"
@@ -45,6 +46,8 @@ class FeatureTracker {
   Pyramid previous_left_;
   Pyramid right_;
   cv::Mat mask_;
+  CornerDetector detector_;
+  std::vector<cv::Point2f> corners_;
   bool has_previous_ = false;
   int64_t previous_t_ns_ = 0;
   std::vector<FeatureObservation> tracks_;  // current features, right observations unset

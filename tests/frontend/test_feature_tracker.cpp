@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "frontend/corner_detector.h"
 #include "frontend/feature_tracker.h"
 #include "frontend/synthetic_images.h"
 #include "io/config.h"
@@ -220,6 +221,38 @@ TEST(FrontendParams, LoadsKeysAndRejectsBadValues) {
     EXPECT_EQ(e.file(), "test.yaml");
     EXPECT_EQ(e.line(), 2);
     EXPECT_EQ(e.field(), "klt_window_px");
+  }
+}
+
+}  // namespace
+}  // namespace hvio::frontend
+
+namespace hvio::frontend {
+namespace {
+
+TEST(CornerDetector, FindsTheCornersOfGoodFeaturesToTrack) {
+  const cv::Mat image = test::makeTexture(cv::Size(640, 400), 21);
+  cv::Mat mask(image.size(), CV_8UC1, cv::Scalar(255));
+  mask(cv::Rect(100, 100, 200, 100)).setTo(cv::Scalar(0));
+  std::vector<cv::Point2f> expected;
+  cv::goodFeaturesToTrack(image, expected, 120, 0.01, 25.0, mask);
+  CornerDetector detector;
+  std::vector<cv::Point2f> corners;
+  for (int run = 0; run < 2; ++run) {  // the second run reuses the buffers
+    detector.detect(image, mask, 120, 0.01, 25.0, &corners);
+    ASSERT_EQ(corners.size(), expected.size());
+    int same = 0;
+    for (const cv::Point2f& c : corners) {
+      EXPECT_NE(mask.at<uchar>(cv::Point(c)), 0);
+      for (const cv::Point2f& e : expected) same += c == e ? 1 : 0;
+    }
+    // Same algorithm; only float rounding of OpenCV's scaled responses may swap near-ties.
+    EXPECT_GE(same, static_cast<int>(0.95 * static_cast<double>(expected.size())));
+  }
+  for (size_t a = 0; a < corners.size(); ++a) {
+    for (size_t b = a + 1; b < corners.size(); ++b) {
+      EXPECT_GE(cv::norm(corners[a] - corners[b]), 25.0);
+    }
   }
 }
 
