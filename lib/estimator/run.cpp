@@ -30,6 +30,15 @@ void checkFrameSize(const StereoFrame& frame, const Calibration& calib, const As
   }
 }
 
+// The body frame is the IMU frame (DESIGN §5): samples are used as they are.
+void checkImuIsBody(const Calibration& calib, const AslLayout& layout) {
+  const SE3& T = calib.imu.T_b_s;
+  if (T.translation().norm() > 1e-9 || T.quat().angularDistance(Quat::Identity()) > 1e-9) {
+    throw InputError(layout.imu() + "/sensor.yaml", 0, "T_BS",
+                     "must be the identity: the body frame is the IMU frame");
+  }
+}
+
 }  // namespace
 
 RunSummary runEstimator(const RunOptions& options, const ProgressFn& progress) {
@@ -40,6 +49,7 @@ RunSummary runEstimator(const RunOptions& options, const ProgressFn& progress) {
   checkRunDirectory(options.out_dir);
   const AslLayout layout(options.dataset_dir);
   std::unique_ptr<DataSource> source = openAslDataset(options.dataset_dir);
+  checkImuIsBody(source->calibration(), layout);
 
   Pipeline pipeline(params, source->calibration());
   RunRecord& record = pipeline.record();

@@ -98,9 +98,7 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
   const bool want = jacobians != nullptr;
   const Vec15 r = imuResidual(*preintegration_, g_w_, i, j, want ? &d_r_d_i : nullptr,
                               want ? &d_r_d_j : nullptr);
-  // sqrt_info^T sqrt_info = covariance^-1.
-  const Mat15 info = preintegration_->covariance().inverse();
-  const Mat15 sqrt_info = Eigen::LLT<Mat15>(info).matrixU();
+  const Mat15& sqrt_info = preintegration_->sqrtInformation();
   Eigen::Map<Vec15> whitened(residuals);
   whitened = sqrt_info * r;
   if (want) {

@@ -29,6 +29,7 @@ void Preintegration::reset() {
   delta_p_.setZero();
   jacobian_.setIdentity();
   covariance_.setZero();
+  sqrt_information_.setZero();
 }
 
 void Preintegration::add(const ImuSample& sample) {
@@ -37,12 +38,18 @@ void Preintegration::add(const ImuSample& sample) {
   }
   integrateStep(samples_.back(), sample);
   samples_.push_back(sample);
+  updateSqrtInformation();
+}
+
+void Preintegration::updateSqrtInformation() {
+  sqrt_information_ = Eigen::LLT<Mat15>(covariance_.inverse()).matrixU();
 }
 
 void Preintegration::repropagate(const ImuBias& bias) {
   bias_ = bias;
   reset();
   for (size_t k = 1; k < samples_.size(); ++k) integrateStep(samples_[k - 1], samples_[k]);
+  if (samples_.size() > 1) updateSqrtInformation();
 }
 
 void Preintegration::integrateStep(const ImuSample& s0, const ImuSample& s1) {

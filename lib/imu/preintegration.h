@@ -57,12 +57,16 @@ class Preintegration {
   // columns are the bias Jacobians.
   const Mat15& jacobian() const { return jacobian_; }
   const Mat15& covariance() const { return covariance_; }
+  // Upper-triangular U with U^T U = covariance^-1, for whitening residuals; updated with the
+  // covariance (zero before the first add()).
+  const Mat15& sqrtInformation() const { return sqrt_information_; }
 
   // Deltas corrected to `bias` to first order.
   PreintegratedDeltas corrected(const ImuBias& bias) const;
 
  private:
   void integrateStep(const ImuSample& s0, const ImuSample& s1);
+  void updateSqrtInformation();
   void reset();
 
   ImuCalibration noise_;
@@ -74,6 +78,7 @@ class Preintegration {
   Vec3 delta_p_ = Vec3::Zero();
   Mat15 jacobian_ = Mat15::Identity();
   Mat15 covariance_ = Mat15::Zero();
+  Mat15 sqrt_information_ = Mat15::Zero();
 };
 
 // True once `bias` is farther from the linearization bias than the params' thresholds, i.e. the

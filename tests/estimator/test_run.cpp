@@ -167,6 +167,18 @@ TEST_F(RunTest, ImagesOfAnotherSizeThanCalibratedAreBadInput) {
   EXPECT_FALSE(fs::exists(tmp_ / "run"));
 }
 
+TEST_F(RunTest, AnImuThatIsNotTheBodyIsBadInput) {
+  const std::string yaml = dataset() + "/mav0/imu0/sensor.yaml";
+  std::string text = test::readText(yaml);
+  const size_t at = text.find("data: [1, 0, 0, 0,");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 18, "data: [1, 0, 0, 0.1,");
+  test::writeText(yaml, text);
+  const InputError e = test::expectInputError([&] { runEstimator(options("run")); });
+  EXPECT_EQ(e.file(), yaml);
+  EXPECT_EQ(e.field(), "T_BS");
+}
+
 TEST_F(RunTest, ADatasetWithoutImuIsBadInput) {
   test::writeText(dataset() + "/mav0/imu0/data.csv",
                   "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"

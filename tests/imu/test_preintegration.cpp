@@ -152,6 +152,21 @@ TEST(Preintegration, CovarianceMatchesMonteCarlo) {
   }
 }
 
+TEST(Preintegration, SqrtInformationWhitensTheCovariance) {
+  const test::AnalyticTrajectory traj;
+  Preintegration p = integrate(traj.samples(0.2, 0.7, kRateHz, kT0Ns), ImuBias());
+  const auto check = [](const Preintegration& q) {
+    const Mat15& U = q.sqrtInformation();
+    EXPECT_LT((U * q.covariance() * U.transpose() - Mat15::Identity()).norm(), 1e-6);
+    EXPECT_LT(U.triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm(), 1e-15);
+  };
+  check(p);
+  ImuBias b;
+  b.gyro_radps = Vec3(0.01, 0, 0);
+  p.repropagate(b);
+  check(p);
+}
+
 TEST(Preintegration, RejectsSamplesOutOfOrder) {
   const test::AnalyticTrajectory traj;
   const std::vector<ImuSample> s = traj.samples(0.0, 0.1, kRateHz, kT0Ns);
