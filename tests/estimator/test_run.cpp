@@ -154,26 +154,30 @@ TEST_F(RunTest, BadInputThrowsInputErrorAndWritesNothing) {
   EXPECT_EQ(test::readText(tmp_ / "run/precious.txt"), "keep me");
 }
 
+// Replaces the first `from` in the dataset file `name` (under mav0/) by `to`; returns its path.
+std::string editDatasetFile(const std::string& dataset, const std::string& name,
+                            const std::string& from, const std::string& to) {
+  const std::string path = dataset + "/mav0/" + name;
+  std::string text = test::readText(path);
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  test::writeText(path, text);
+  return path;
+}
+
 TEST_F(RunTest, ImagesOfAnotherSizeThanCalibratedAreBadInput) {
-  const std::string yaml = dataset() + "/mav0/cam1/sensor.yaml";
-  std::string text = test::readText(yaml);
-  const size_t at = text.find("resolution: [320, 200]");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, 22, "resolution: [640, 400]");
-  test::writeText(yaml, text);
+  const std::string yaml = editDatasetFile(dataset(), "cam1/sensor.yaml", "resolution: [320, 200]",
+                                           "resolution: [640, 400]");
   const InputError e = test::expectInputError([&] { runEstimator(options("run")); });
-  EXPECT_EQ(e.file(), dataset() + "/mav0/cam1/sensor.yaml");
+  EXPECT_EQ(e.file(), yaml);
   EXPECT_EQ(e.field(), "resolution");
   EXPECT_FALSE(fs::exists(tmp_ / "run"));
 }
 
 TEST_F(RunTest, AnImuThatIsNotTheBodyIsBadInput) {
-  const std::string yaml = dataset() + "/mav0/imu0/sensor.yaml";
-  std::string text = test::readText(yaml);
-  const size_t at = text.find("data: [1, 0, 0, 0,");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, 18, "data: [1, 0, 0, 0.1,");
-  test::writeText(yaml, text);
+  const std::string yaml =
+      editDatasetFile(dataset(), "imu0/sensor.yaml", "data: [1, 0, 0, 0,", "data: [1, 0, 0, 0.1,");
   const InputError e = test::expectInputError([&] { runEstimator(options("run")); });
   EXPECT_EQ(e.file(), yaml);
   EXPECT_EQ(e.field(), "T_BS");
