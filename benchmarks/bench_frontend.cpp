@@ -31,7 +31,7 @@ std::vector<StereoFrame> makeSequence(cv::Size image, int frames) {
   return out;
 }
 
-void BM_FrontendStereoFrame(benchmark::State& state) {
+void frontendStereoFrame(benchmark::State& state) {
   cv::setNumThreads(1);
   const cv::Size image(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   const std::vector<StereoFrame> seq = makeSequence(image, 30);
@@ -39,22 +39,22 @@ void BM_FrontendStereoFrame(benchmark::State& state) {
   hvio::frontend::FeatureTracker tracker(hvio::frontend::FrontendParams(), calib);
   int64_t t_ns = 0;
   size_t k = 0;
-  int direction = 1;
+  bool forward = true;
   size_t features = 0;
   for (auto _ : state) {
     StereoFrame f = seq[k];
     t_ns += 50'000'000;
     f.t_ns = t_ns;
     features += tracker.process(f).features.size();
-    if (k + 1 == seq.size()) direction = -1;
-    if (k == 0) direction = 1;
-    k = static_cast<size_t>(static_cast<int>(k) + direction);
+    if (k + 1 == seq.size()) forward = false;
+    if (k == 0) forward = true;
+    k = forward ? k + 1 : k - 1;
   }
   state.counters["features"] =
       benchmark::Counter(static_cast<double>(features), benchmark::Counter::kAvgIterations);
 }
 
-BENCHMARK(BM_FrontendStereoFrame)
+BENCHMARK(frontendStereoFrame)
     ->Args({640, 400})
     ->Args({1280, 800})
     ->Unit(benchmark::kMillisecond)

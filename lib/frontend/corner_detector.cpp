@@ -58,7 +58,7 @@ void CornerDetector::detect(const cv::Mat& image, const cv::Mat& mask, int max_c
   const double cell = std::max(min_distance_px, 1.0);
   const int cols = static_cast<int>(std::ceil(image.cols / cell));
   const int rows = static_cast<int>(std::ceil(image.rows / cell));
-  grid_.resize(static_cast<size_t>(cols * rows));
+  grid_.resize(static_cast<size_t>(cols) * static_cast<size_t>(rows));
   for (auto& g : grid_) g.clear();
   const double min_sq = min_distance_px * min_distance_px;
   for (const Candidate& c : candidates_) {
@@ -67,7 +67,8 @@ void CornerDetector::detect(const cv::Mat& image, const cv::Mat& mask, int max_c
     bool free = true;
     for (int yy = std::max(gy - 1, 0); free && yy <= std::min(gy + 1, rows - 1); ++yy) {
       for (int xx = std::max(gx - 1, 0); free && xx <= std::min(gx + 1, cols - 1); ++xx) {
-        for (const cv::Point2f& p : grid_[static_cast<size_t>(yy * cols + xx)]) {
+        for (const cv::Point2f& p :
+             grid_[static_cast<size_t>(yy) * static_cast<size_t>(cols) + static_cast<size_t>(xx)]) {
           const double ddx = p.x - c.x;
           const double ddy = p.y - c.y;
           if (ddx * ddx + ddy * ddy < min_sq) {
@@ -79,7 +80,8 @@ void CornerDetector::detect(const cv::Mat& image, const cv::Mat& mask, int max_c
     }
     if (!free) continue;
     const cv::Point2f p(static_cast<float>(c.x), static_cast<float>(c.y));
-    grid_[static_cast<size_t>(gy * cols + gx)].push_back(p);
+    grid_[static_cast<size_t>(gy) * static_cast<size_t>(cols) + static_cast<size_t>(gx)].push_back(
+        p);
     corners->push_back(p);
     if (static_cast<int>(corners->size()) >= max_corners) return;
   }

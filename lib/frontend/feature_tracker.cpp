@@ -220,11 +220,11 @@ double FeatureTracker::coverage() const {
   const CameraModel& cam = calibration_.cam0.model;
   const int cols = params_.coverage_grid_cols;
   const int rows = params_.coverage_grid_rows;
-  std::vector<bool> occupied(static_cast<size_t>(cols * rows), false);
+  std::vector<bool> occupied(static_cast<size_t>(cols) * static_cast<size_t>(rows), false);
   for (const FeatureObservation& f : tracks_) {
     const int c = std::clamp(static_cast<int>(f.uv_px.x() * cols / cam.width()), 0, cols - 1);
     const int r = std::clamp(static_cast<int>(f.uv_px.y() * rows / cam.height()), 0, rows - 1);
-    occupied[static_cast<size_t>(r * cols + c)] = true;
+    occupied[static_cast<size_t>(r) * static_cast<size_t>(cols) + static_cast<size_t>(c)] = true;
   }
   return static_cast<double>(std::count(occupied.begin(), occupied.end(), true)) /
          static_cast<double>(cols * rows);

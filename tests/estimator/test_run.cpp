@@ -148,6 +148,12 @@ TEST_F(RunTest, BadInputThrowsInputErrorAndWritesNothing) {
   test::expectInputError([&] { runEstimator(bad_config); });
   expectNoOutput();
 
+  EXPECT_EQ(test::expectInputError([&] { runEstimator(options("no/such/parent/run")); }).field(),
+            "--out");
+  test::writeText(tmp_ / "a_file", "x");
+  EXPECT_EQ(test::expectInputError([&] { runEstimator(options("a_file")); }).field(), "--out");
+  EXPECT_EQ(test::readText(tmp_ / "a_file"), "x");
+
   // An existing folder that is not a run is never replaced.
   test::writeText(tmp_ / "run/precious.txt", "keep me");
   test::expectInputError([&] { runEstimator(options("run")); });
@@ -157,7 +163,7 @@ TEST_F(RunTest, BadInputThrowsInputErrorAndWritesNothing) {
 // Replaces the first `from` in the dataset file `name` (under mav0/) by `to`; returns its path.
 std::string editDatasetFile(const std::string& dataset, const std::string& name,
                             const std::string& from, const std::string& to) {
-  const std::string path = dataset + "/mav0/" + name;
+  std::string path = dataset + "/mav0/" + name;
   std::string text = test::readText(path);
   const size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;

@@ -42,7 +42,7 @@ TEST(Preintegration, DeltasMatchTheTruth) {
   const double T = t_j - t_i;
   EXPECT_NEAR(p.dtSeconds(), T, 1e-12);
   const Mat3 R_i = traj.attitude(t_i).toRotationMatrix();
-  const Vec3 g = traj.gravity();
+  const Vec3& g = traj.gravity();
   const Quat dq_true(R_i.transpose() * traj.attitude(t_j).toRotationMatrix());
   const Vec3 dv_true = R_i.transpose() * (traj.velocity(t_j) - traj.velocity(t_i) - g * T);
   const Vec3 dp_true = R_i.transpose() * (traj.position(t_j) - traj.position(t_i) -
@@ -62,7 +62,7 @@ TEST(Preintegration, BiasJacobiansMatchNumericDifferentiation) {
   b0.gyro_radps = Vec3(0.01, -0.02, 0.005);
   b0.accel_mps2 = Vec3(0.1, 0.05, -0.08);
   const Preintegration p = integrate(samples, b0);
-  const Quat q0 = p.deltaQ();
+  const Quat& q0 = p.deltaQ();
   const auto deltas_at = [&](const Vec6& d) {
     ImuBias b = b0;
     b.gyro_radps += d.head<3>();
