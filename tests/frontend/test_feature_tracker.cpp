@@ -196,6 +196,21 @@ TEST_F(TrackerTest, KeyframeWhenTracksAreLost) {
   EXPECT_TRUE(f.stats.keyframe);
 }
 
+TEST_F(TrackerTest, SurvivesTexturelessFrames) {
+  FeatureTracker tracker(params_, calib_);
+  tracker.process(frame(0, test::affine(kImage, 0, 0, 0)));
+  StereoFrame blank = frame(1, test::affine(kImage, 0, 0, 0));
+  blank.left.setTo(cv::Scalar(0));
+  blank.right.setTo(cv::Scalar(0));
+  const FrameFeatures f = tracker.process(blank);
+  EXPECT_EQ(f.stats.detected, 0);
+  EXPECT_LT(f.features.size(), 10u);  // a flat image holds no KLT track
+  EXPECT_LE(f.stats.coverage, 0.25);
+  // Texture comes back: detection starts again with new ids.
+  const FrameFeatures g = tracker.process(frame(2, test::affine(kImage, 0, 0, 0)));
+  EXPECT_GT(g.stats.detected, 100);
+}
+
 TEST_F(TrackerTest, RejectsImagesOfTheWrongSize) {
   FeatureTracker tracker(params_, calib_);
   StereoFrame f = frame(0, test::affine(kImage, 0, 0, 0));
