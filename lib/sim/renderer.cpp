@@ -120,14 +120,19 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const Illumination& illumin
       const size_t i = static_cast<size_t>(v) * w + u;
       const Vec3& d_c = bearing_c_[i];
       const double pixel_angle = pixel_angle_[i];
+      // The middle pose casts the ray against the true geometry; the other sub-exposure poses
+      // meet a horizontal plane at the height of that hit (exact on the flat scenes, and on the
+      // lawn it keeps the depth of the point being smeared without marching every sample).
+      double t_mid = 0.0;
+      if (!scene.intersect(o_w[mid], R_w_c[mid] * d_c, pixel_angle, &t_mid)) {
+        row[u] = cv::saturate_cast<uint8_t>(dn_scale * vignette_[i] * kMissAlbedo);
+        continue;
+      }
+      const double z_hit = o_w[mid].z() + t_mid * (R_w_c[mid] * d_c).z();
       double sum = 0.0, irradiance = 1.0;
       for (size_t s = 0; s < n; ++s) {
         const Vec3 d_w = R_w_c[s] * d_c;
-        double t = 0.0;
-        if (!scene.intersect(o_w[s], d_w, pixel_angle, &t)) {
-          sum += kMissAlbedo;
-          continue;
-        }
+        const double t = s == mid ? t_mid : (o_w[s].z() - z_hit) / -d_w.z();
         // Defocus blur circle (thin lens, pixels) at this depth.
         const double depth = t * d_c.z();
         const double defocus_px = f_px * aperture_m * std::abs(1.0 / depth - inv_focus);

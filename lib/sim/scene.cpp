@@ -116,7 +116,8 @@ class LawnScene : public Scene {
     const int steps = std::clamp(static_cast<int>(std::ceil(horizontal / step_xy)), 1, 96);
     const double dt = (t_bottom - t_top) / steps;
     auto gap = [&](double tt) {
-      return o.z() + tt * d.z() - height_.sampleLog2(o.x() + tt * d.x(), o.y() + tt * d.y(), lfp);
+      return o.z() + tt * d.z() -
+             height_.sampleCoarserLevel(o.x() + tt * d.x(), o.y() + tt * d.y(), lfp);
     };
     double t0 = t_top, g0 = gap(t0);
     if (g0 <= 0.0) {
@@ -154,7 +155,7 @@ class LawnScene : public Scene {
     const double lfp = std::log2(fp);
     const double h = height_.sampleLog2(x, y, lfp);
     // Lit blade tips are brighter than the shaded ground between them.
-    const double value = 0.22 + 0.05 * layers_.coarse.sampleLog2(x, y, lfp) +
+    const double value = 0.3 + 0.05 * layers_.coarse.sampleLog2(x, y, lfp) +
                          0.05 * layers_.mid.sampleLog2(x, y, lfp) +
                          0.09 * std::tanh(2.0 * layers_.fine.sampleLog2(x, y, lfp)) +
                          0.6 * (h - kMeanHeightM);

@@ -80,12 +80,25 @@ float MipTexture::bilinear(int level, double u, double v) const {
   return top + ay * (bottom - top);
 }
 
+Vec2 MipTexture::texelCoordinates(double x_m, double y_m) const {
+  return Vec2((cos_ * x_m + sin_ * y_m) / texel_m_ + offset_texels_.x(),
+              (-sin_ * x_m + cos_ * y_m) / texel_m_ + offset_texels_.y());
+}
+
+float MipTexture::sampleCoarserLevel(double x_m, double y_m, double log2_footprint_m) const {
+  const int top = static_cast<int>(levels_.size()) - 1;
+  const int level =
+      std::clamp(static_cast<int>(std::ceil(log2_footprint_m - log2_texel_m_)), 0, top);
+  const Vec2 uv = texelCoordinates(x_m, y_m) * std::ldexp(1.0, -level);
+  return bilinear(level, uv.x(), uv.y());
+}
+
 float MipTexture::sampleLog2(double x_m, double y_m, double log2_footprint_m) const {
   const int top = static_cast<int>(levels_.size()) - 1;
   const double lod = log2_footprint_m - log2_texel_m_;
   if (lod >= top) return mean_;
-  const double u = (cos_ * x_m + sin_ * y_m) / texel_m_ + offset_texels_.x();
-  const double v = (-sin_ * x_m + cos_ * y_m) / texel_m_ + offset_texels_.y();
+  const Vec2 uv = texelCoordinates(x_m, y_m);
+  const double u = uv.x(), v = uv.y();
   if (lod <= 0.0) return bilinear(0, u, v);
   const int l0 = static_cast<int>(lod);
   const float w = static_cast<float>(lod - l0);

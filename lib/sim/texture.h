@@ -32,11 +32,15 @@ class MipTexture {
   }
   // The same with log2(footprint_m) given, for callers sampling several layers at one point.
   float sampleLog2(double x_m, double y_m, double log2_footprint_m) const;
+  // Bilinear value of the single level whose texel is at least the footprint (no blend
+  // between levels: half the cost, for geometry that is sampled many times per ray).
+  float sampleCoarserLevel(double x_m, double y_m, double log2_footprint_m) const;
   float mean() const { return mean_; }
   double texelSize() const { return texel_m_; }
 
  private:
   float bilinear(int level, double u, double v) const;
+  Vec2 texelCoordinates(double x_m, double y_m) const;
 
   std::vector<cv::Mat1f> levels_;
   double texel_m_ = 1.0;
