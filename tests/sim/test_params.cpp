@@ -81,7 +81,17 @@ TEST(SimParams, InvalidValuesNameTheirKey) {
            {"trajectory.waypoints=[1, 0, 0, 1, 0, 2, 0, 0, 2, 0]", "trajectory.waypoints"},
            {"trajectory.waypoints=[0, 0, 0, 1, 0, 2, 0, 0, -1, 0]", "trajectory.waypoints"},
            {"trajectory.vibration.frequencies_hz=[40, -1]", "trajectory.vibration.frequencies_hz"},
-           {"rtk.origin_latitude_deg=95", "rtk.origin_latitude_deg"}}) {
+           {"rtk.origin_latitude_deg=95", "rtk.origin_latitude_deg"},
+           {"start_time_s=-1", "start_time_s"},
+           {"camera.width=9000", "camera.width"},
+           {"camera.height=8", "camera.height"},
+           {"camera.rate_hz=16", "camera.rate_hz"},  // 62.5 ms is not a multiple of 5 ms
+           {"rtk.sigma_horizontal_m=-0.1", "rtk.sigma_horizontal_m"},
+           {"render.vignetting=1.5", "render.vignetting"},
+           {"render.brightness=0", "render.brightness"},
+           {"illumination.cloud_cover=2", "illumination.cloud_cover"},
+           {"imu.noise=maybe", "imu.noise"},
+           {"trajectory.vibration.ramp_s=0", "trajectory.vibration.ramp_s"}}) {
     const InputError e = test::expectInputError(
         [&] { test::loadScenario("configs/sim/vertical_takeoff.yaml", {bad.assignment}); });
     EXPECT_EQ(e.field(), bad.field) << bad.assignment << ": " << e.what();
