@@ -280,7 +280,9 @@ void simulate(const SimParams& params, const std::string& out_dir,
   const int64_t frame_every = std::llround(1e9 / params.rig.rate_hz) / imu_period_ns;
   const int64_t rtk_every = std::llround(1e9 / params.rtk.rate_hz) / imu_period_ns;
   const double duration_s = params.duration_s > 0.0 ? params.duration_s : trajectory.endTime();
-  const int64_t num_imu = static_cast<int64_t>(std::floor(duration_s * params.imu.rate_hz)) + 1;
+  // The epsilon keeps 4.35 s * 200 Hz = 869.99999... from dropping the last sample.
+  const int64_t num_imu =
+      static_cast<int64_t>(std::floor(duration_s * params.imu.rate_hz + 1e-6)) + 1;
   const size_t num_frames = static_cast<size_t>((num_imu - 1) / frame_every + 1);
   const int64_t t0_ns = secondsToNs(params.start_time_s);
   const double exposure_s = params.render.exposure_ms * 1e-3;

@@ -170,6 +170,14 @@ TEST(Simulate, DurationLongerThanTheTrajectoryHoldsTheLastWaypoint) {
   EXPECT_LT(gt.back().v_w_b.norm(), 0.01);  // vibration only
 }
 
+TEST(Simulate, DurationIsNotShortenedByRounding) {
+  test::TempDir dir;
+  std::vector<std::string> overrides = test::smallSimOverrides();
+  overrides.push_back("duration_s=1.15");  // 1.15 * 200 = 229.99999999999997 in doubles
+  simulate(test::loadScenario("configs/sim/vertical_takeoff.yaml", overrides), dir / "ds");
+  EXPECT_EQ(readStateCsv(dir / "ds/mav0/state_groundtruth_estimate0/data.csv").states.size(), 231u);
+}
+
 TEST(Simulate, RefusesToReplaceSomethingThatIsNotADataset) {
   test::TempDir dir;
   test::writeText(dir / "file", "not a dataset");
