@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include <opencv2/core.hpp>
 
@@ -112,48 +113,60 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const Illumination& illumin
   const double dn_scale = 255.0 * params_.brightness * gain_ * illumination.gain(t_s);
   const size_t mid = n / 2;
   const bool noisy = params_.read_noise_dn > 0.0 || params_.shot_noise_dn > 0.0;
-  cv::RNG rng(noise_seed);
   cv::Mat1b image(h, w);
-  for (int v = 0; v < h; ++v) {
-    uint8_t* row = image[v];
-    for (int u = 0; u < w; ++u) {
-      const size_t i = static_cast<size_t>(v) * w + u;
-      const Vec3& d_c = bearing_c_[i];
-      const double pixel_angle = pixel_angle_[i];
-      // The middle pose casts the ray against the true geometry; the other sub-exposure poses
-      // meet a horizontal plane at the height of that hit (exact on the flat scenes, and on the
-      // lawn it keeps the depth of the point being smeared without marching every sample).
-      double t_mid = 0.0;
-      if (!scene.intersect(o_w[mid], R_w_c[mid] * d_c, pixel_angle, &t_mid)) {
-        row[u] = cv::saturate_cast<uint8_t>(dn_scale * vignette_[i] * kMissAlbedo);
-        continue;
+  // Rows are independent (each has its own noise stream), so any number of threads renders
+  // the same image.
+  auto render_rows = [&](int v_begin, int v_end) {
+    for (int v = v_begin; v < v_end; ++v) {
+      cv::RNG rng(noise_seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(v));
+      uint8_t* row = image[v];
+      for (int u = 0; u < w; ++u) {
+        const size_t i = static_cast<size_t>(v) * w + u;
+        const Vec3& d_c = bearing_c_[i];
+        const double pixel_angle = pixel_angle_[i];
+        // The middle pose casts the ray against the true geometry; the other sub-exposure poses
+        // meet a horizontal plane at the height of that hit (exact on the flat scenes, and on the
+        // lawn it keeps the depth of the point being smeared without marching every sample).
+        double t_mid = 0.0;
+        if (!scene.intersect(o_w[mid], R_w_c[mid] * d_c, pixel_angle, &t_mid)) {
+          row[u] = cv::saturate_cast<uint8_t>(dn_scale * vignette_[i] * kMissAlbedo);
+          continue;
+        }
+        const double z_hit = o_w[mid].z() + t_mid * (R_w_c[mid] * d_c).z();
+        double sum = 0.0, irradiance = 1.0;
+        for (size_t s = 0; s < n; ++s) {
+          const Vec3 d_w = R_w_c[s] * d_c;
+          const double t = s == mid ? t_mid : (o_w[s].z() - z_hit) / -d_w.z();
+          // Defocus blur circle (thin lens, pixels) at this depth.
+          const double depth = t * d_c.z();
+          const double defocus_px = f_px * aperture_m * std::abs(1.0 / depth - inv_focus);
+          const double filter_px =
+              std::sqrt(1.0 + defocus_px * defocus_px + spacing_px * spacing_px);
+          // Geometric mean of the footprint's axes on the ground (the long one grows as
+          // 1 / cos(incidence)).
+          const double footprint_m =
+              t * pixel_angle * filter_px / std::sqrt(std::max(std::abs(d_w.z()), 1e-3));
+          const Vec3 hit = o_w[s] + t * d_w;
+          sum += scene.albedo(hit.x(), hit.y(), footprint_m);
+          if (s == mid) irradiance = illumination.shadow(hit.x(), hit.y(), t_s);
+        }
+        double dn = dn_scale * vignette_[i] * irradiance * sum / static_cast<double>(n);
+        if (noisy) {
+          const double sigma = std::sqrt(params_.read_noise_dn * params_.read_noise_dn +
+                                         params_.shot_noise_dn * std::max(dn, 0.0));
+          dn += sigma * rng.gaussian(1.0);
+        }
+        row[u] = cv::saturate_cast<uint8_t>(dn);
       }
-      const double z_hit = o_w[mid].z() + t_mid * (R_w_c[mid] * d_c).z();
-      double sum = 0.0, irradiance = 1.0;
-      for (size_t s = 0; s < n; ++s) {
-        const Vec3 d_w = R_w_c[s] * d_c;
-        const double t = s == mid ? t_mid : (o_w[s].z() - z_hit) / -d_w.z();
-        // Defocus blur circle (thin lens, pixels) at this depth.
-        const double depth = t * d_c.z();
-        const double defocus_px = f_px * aperture_m * std::abs(1.0 / depth - inv_focus);
-        const double filter_px = std::sqrt(1.0 + defocus_px * defocus_px + spacing_px * spacing_px);
-        // Geometric mean of the footprint's axes on the ground (the long one grows as
-        // 1 / cos(incidence)).
-        const double footprint_m =
-            t * pixel_angle * filter_px / std::sqrt(std::max(std::abs(d_w.z()), 1e-3));
-        const Vec3 hit = o_w[s] + t * d_w;
-        sum += scene.albedo(hit.x(), hit.y(), footprint_m);
-        if (s == mid) irradiance = illumination.shadow(hit.x(), hit.y(), t_s);
-      }
-      double dn = dn_scale * vignette_[i] * irradiance * sum / static_cast<double>(n);
-      if (noisy) {
-        const double sigma = std::sqrt(params_.read_noise_dn * params_.read_noise_dn +
-                                       params_.shot_noise_dn * std::max(dn, 0.0));
-        dn += sigma * rng.gaussian(1.0);
-      }
-      row[u] = cv::saturate_cast<uint8_t>(dn);
     }
+  };
+  const int threads = std::clamp(params_.threads, 1, h);
+  std::vector<std::thread> workers;
+  for (int k = 1; k < threads; ++k) {
+    workers.emplace_back(render_rows, k * h / threads, (k + 1) * h / threads);
   }
+  render_rows(0, h / threads);
+  for (std::thread& worker : workers) worker.join();
   return image;
 }
 

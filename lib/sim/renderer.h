@@ -50,6 +50,7 @@ struct CameraRenderParams {
   double shot_noise_dn = 0.08;          // shot-noise variance per DN of signal
   int max_blur_samples = 8;             // sub-exposure poses at most
   double blur_sample_spacing_px = 1.0;  // sub-exposure samples per pixel of image motion
+  int threads = 1;                      // rendering threads (the output does not depend on it)
 };
 
 class CameraRenderer {

@@ -115,6 +115,8 @@ void loadRender(const ConfigSection& s, double frame_period_s, CameraRenderParam
     throw s.error("max_blur_samples", "must lie in [1, 64]");
   }
   getPositive(s, "blur_sample_spacing_px", &r->blur_sample_spacing_px);
+  s.get("threads", &r->threads);
+  if (r->threads < 1 || r->threads > 256) throw s.error("threads", "must lie in [1, 256]");
 }
 
 void loadIllumination(const ConfigSection& s, IlluminationParams* p) {

@@ -75,6 +75,7 @@ TEST(SimParams, InvalidValuesNameTheirKey) {
            {"camera.distortion=[1, 2]", "camera.distortion"},
            {"render.exposure_ms=60", "render.exposure_ms"},
            {"render.max_blur_samples=0", "render.max_blur_samples"},
+           {"render.threads=0", "render.threads"},
            {"scene_texture.size=1000", "scene_texture.size"},
            {"trajectory.waypoints=[0, 0, 0, 1]", "trajectory.waypoints"},
            {"trajectory.waypoints=[0, 0, 0, 1, 0, 0, 0, 0, 2, 0]", "trajectory.waypoints"},

@@ -146,6 +146,13 @@ TEST(Simulate, SameSeedWritesIdenticalFilesAndAnotherSeedDoesNot) {
   EXPECT_NE(a.at("mav0/imu0/data.csv"), c.at("mav0/imu0/data.csv"));
 }
 
+TEST(Simulate, ThreadCountDoesNotChangeTheOutput) {
+  test::TempDir dir;
+  simulateShort(dir / "one", {"seed=2", "duration_s=0.2"});
+  simulateShort(dir / "three", {"seed=2", "duration_s=0.2", "render.threads=3"});
+  EXPECT_TRUE(readTree(dir / "one") == readTree(dir / "three"));
+}
+
 TEST(Simulate, EveryScenePlaneAndLawnRenders) {
   for (const char* scene : {"asphalt", "lawn"}) {
     test::TempDir dir;
