@@ -11,7 +11,8 @@ namespace hvio::sim {
 namespace {
 
 constexpr int kCloudTextureSize = 256;
-constexpr double kMissAlbedo = 0.5;  // a ray that never meets the ground (not in our scenes)
+constexpr double kMissAlbedo = 0.5;
+constexpr int kShadowStepPx = 8;  // a ray that never meets the ground (not in our scenes)
 
 }  // namespace
 
@@ -36,8 +37,8 @@ double Illumination::gain(double t_s) const {
 
 double Illumination::shadow(double x_m, double y_m, double t_s) const {
   if (params_.cloud_shadow_depth <= 0.0) return 1.0;
-  const double n =
-      clouds_.sample(x_m - params_.wind_mps.x() * t_s, y_m - params_.wind_mps.y() * t_s, 0.0);
+  const double n = clouds_.sampleCoarserLevel(x_m - params_.wind_mps.x() * t_s,
+                                              y_m - params_.wind_mps.y() * t_s, -30.0);
   // Soft shadow edge: the penumbra of a cloud is wide.
   const double x = std::clamp((n - threshold_) / 0.4 + 0.5, 0.0, 1.0);
   return 1.0 - params_.cloud_shadow_depth * x * x * (3.0 - 2.0 * x);
@@ -119,6 +120,18 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const Illumination& illumin
   auto render_rows = [&](int v_begin, int v_end) {
     for (int v = v_begin; v < v_end; ++v) {
       cv::RNG rng(noise_seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(v));
+      cv::Mat1f normal(1, w);
+      if (noisy) rng.fill(normal, cv::RNG::NORMAL, 0.0, 1.0);  // batched: 4x faster per value
+      // Cloud shadows change over metres: sample them every kShadowStepPx pixels where the
+      // middle pose's rays meet z = 0 and interpolate linearly in between.
+      std::vector<float> shadow(w / kShadowStepPx + 2, 1.0f);
+      for (int k = 0; k * kShadowStepPx < w + kShadowStepPx; ++k) {
+        const int u = std::min(k * kShadowStepPx, w - 1);
+        const Vec3 d_w = R_w_c[mid] * bearing_c_[static_cast<size_t>(v) * w + u];
+        if (d_w.z() >= 0.0) continue;
+        const Vec3 hit = o_w[mid] + (std::max(o_w[mid].z(), 0.0) / -d_w.z()) * d_w;
+        shadow[k] = static_cast<float>(illumination.shadow(hit.x(), hit.y(), t_s));
+      }
       uint8_t* row = image[v];
       for (int u = 0; u < w; ++u) {
         const size_t i = static_cast<size_t>(v) * w + u;
@@ -133,7 +146,10 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const Illumination& illumin
           continue;
         }
         const double z_hit = o_w[mid].z() + t_mid * (R_w_c[mid] * d_c).z();
-        double sum = 0.0, irradiance = 1.0;
+        const int k = u / kShadowStepPx;
+        const double a = static_cast<double>(u - k * kShadowStepPx) / kShadowStepPx;
+        const double irradiance = shadow[k] + a * (shadow[k + 1] - shadow[k]);
+        double sum = 0.0;
         for (size_t s = 0; s < n; ++s) {
           const Vec3 d_w = R_w_c[s] * d_c;
           const double t = s == mid ? t_mid : (o_w[s].z() - z_hit) / -d_w.z();
@@ -148,13 +164,12 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const Illumination& illumin
               t * pixel_angle * filter_px / std::sqrt(std::max(std::abs(d_w.z()), 1e-3));
           const Vec3 hit = o_w[s] + t * d_w;
           sum += scene.albedo(hit.x(), hit.y(), footprint_m);
-          if (s == mid) irradiance = illumination.shadow(hit.x(), hit.y(), t_s);
         }
         double dn = dn_scale * vignette_[i] * irradiance * sum / static_cast<double>(n);
         if (noisy) {
           const double sigma = std::sqrt(params_.read_noise_dn * params_.read_noise_dn +
                                          params_.shot_noise_dn * std::max(dn, 0.0));
-          dn += sigma * rng.gaussian(1.0);
+          dn += sigma * normal(0, u);
         }
         row[u] = cv::saturate_cast<uint8_t>(dn);
       }

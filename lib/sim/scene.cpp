@@ -57,13 +57,19 @@ class HelipadScene : public Scene {
   static constexpr double kApronHalfM = 20.0;
 
   static double paintCoverage(double x, double y, double w) {
-    // "H" (bars 0.4 m wide, 3 m tall), ring of radius 3.5 m, apron border, taxi line south.
-    double c = boxCoverage(x, y, -0.75, 0.0, 0.2, 1.5, w);
-    c = std::max(c, boxCoverage(x, y, 0.75, 0.0, 0.2, 1.5, w));
-    c = std::max(c, boxCoverage(x, y, 0.0, 0.0, 0.55, 0.2, w));
-    c = std::max(c, edgeCoverage(0.15 - std::abs(std::sqrt(x * x + y * y) - 3.5), w));
-    c = std::max(c, edgeCoverage(0.1 - std::abs(std::max(std::abs(x), std::abs(y)) - 19.5), w));
-    c = std::max(c, boxCoverage(x, y, 0.0, -11.6, 0.075, 7.6, w));
+    // "H" (bars 0.4 m wide, 3 m tall) inside a ring of radius 3.5 m, the apron border, a
+    // taxi line to the south; each shape is evaluated only within its bounding box.
+    const double ax = std::abs(x), ay = std::abs(y);
+    double c = 0.0;
+    if (ax < 3.65 + w && ay < 3.65 + w) {
+      c = std::max(boxCoverage(ax, y, 0.75, 0.0, 0.2, 1.5, w),
+                   boxCoverage(x, y, 0.0, 0.0, 0.55, 0.2, w));
+      c = std::max(c, edgeCoverage(0.15 - std::abs(std::sqrt(x * x + y * y) - 3.5), w));
+    }
+    const double r_square = std::max(ax, ay);
+    if (r_square > 19.4 - w) c = std::max(c, edgeCoverage(0.1 - std::abs(r_square - 19.5), w));
+    if (ax < 0.075 + w && y < -3.9 + w)
+      c = std::max(c, boxCoverage(x, y, 0.0, -11.6, 0.075, 7.6, w));
     return c;
   }
 

@@ -7,6 +7,15 @@
 #include <opencv2/imgproc.hpp>
 
 namespace hvio::sim {
+namespace {
+
+// std::floor is a library call on baseline x86-64 (no SSE4.1 rounding); this is inline.
+int64_t floorToInt(double x) {
+  const auto i = static_cast<int64_t>(x);
+  return x < static_cast<double>(i) ? i - 1 : i;
+}
+
+}  // namespace
 
 cv::Mat1f spectralNoise(int size, uint64_t seed, double min_wavelength_texels,
                         double max_wavelength_texels, double slope) {
@@ -47,6 +56,7 @@ cv::Mat1f spectralNoise(int size, uint64_t seed, double min_wavelength_texels,
 MipTexture::MipTexture(const cv::Mat1f& level0, double texel_m, double rotation_rad,
                        const Vec2& offset_m)
     : texel_m_(texel_m),
+      inv_texel_m_(1.0 / texel_m),
       log2_texel_m_(std::log2(texel_m)),
       cos_(std::cos(rotation_rad)),
       sin_(std::sin(rotation_rad)),
@@ -68,10 +78,11 @@ float MipTexture::bilinear(int level, double u, double v) const {
   const int mask = img.rows - 1;
   // Texel centres sit at integer + 0.5.
   const double x = u - 0.5, y = v - 0.5;
-  const double fx = std::floor(x), fy = std::floor(y);
-  const float ax = static_cast<float>(x - fx), ay = static_cast<float>(y - fy);
-  const int x0 = static_cast<int>(static_cast<int64_t>(fx) & mask);
-  const int y0 = static_cast<int>(static_cast<int64_t>(fy) & mask);
+  const int64_t ix = floorToInt(x), iy = floorToInt(y);
+  const float ax = static_cast<float>(x - static_cast<double>(ix));
+  const float ay = static_cast<float>(y - static_cast<double>(iy));
+  const int x0 = static_cast<int>(ix & mask);
+  const int y0 = static_cast<int>(iy & mask);
   const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
   const float* r0 = img[y0];
   const float* r1 = img[y1];
@@ -81,16 +92,18 @@ float MipTexture::bilinear(int level, double u, double v) const {
 }
 
 Vec2 MipTexture::texelCoordinates(double x_m, double y_m) const {
-  return Vec2((cos_ * x_m + sin_ * y_m) / texel_m_ + offset_texels_.x(),
-              (-sin_ * x_m + cos_ * y_m) / texel_m_ + offset_texels_.y());
+  return Vec2((cos_ * x_m + sin_ * y_m) * inv_texel_m_ + offset_texels_.x(),
+              (-sin_ * x_m + cos_ * y_m) * inv_texel_m_ + offset_texels_.y());
 }
 
 float MipTexture::sampleCoarserLevel(double x_m, double y_m, double log2_footprint_m) const {
   const int top = static_cast<int>(levels_.size()) - 1;
   const int level =
-      std::clamp(static_cast<int>(std::ceil(log2_footprint_m - log2_texel_m_)), 0, top);
-  const Vec2 uv = texelCoordinates(x_m, y_m) * std::ldexp(1.0, -level);
-  return bilinear(level, uv.x(), uv.y());
+      std::clamp(static_cast<int>(-floorToInt(log2_texel_m_ - log2_footprint_m)), 0, top);
+  const Vec2 uv = texelCoordinates(x_m, y_m);
+  if (level == 0) return bilinear(0, uv.x(), uv.y());
+  const double scale = 1.0 / static_cast<double>(1 << level);
+  return bilinear(level, uv.x() * scale, uv.y() * scale);
 }
 
 float MipTexture::sampleLog2(double x_m, double y_m, double log2_footprint_m) const {
@@ -102,7 +115,7 @@ float MipTexture::sampleLog2(double x_m, double y_m, double log2_footprint_m) co
   if (lod <= 0.0) return bilinear(0, u, v);
   const int l0 = static_cast<int>(lod);
   const float w = static_cast<float>(lod - l0);
-  const double s0 = std::ldexp(1.0, -l0);
+  const double s0 = 1.0 / static_cast<double>(1 << l0);
   const float a = bilinear(l0, u * s0, v * s0);
   const float b = bilinear(l0 + 1, u * s0 * 0.5, v * s0 * 0.5);
   return a + w * (b - a);

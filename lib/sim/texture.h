@@ -44,6 +44,7 @@ class MipTexture {
 
   std::vector<cv::Mat1f> levels_;
   double texel_m_ = 1.0;
+  double inv_texel_m_ = 1.0;
   double log2_texel_m_ = 0.0;
   double cos_ = 1.0;
   double sin_ = 0.0;
