@@ -192,6 +192,23 @@ int64_t ratio(const ConfigSection& section, const std::string& key, int64_t peri
   return period_ns / imu_period_ns;
 }
 
+// One camera's image with time stamp t_s in the middle of the exposure: as many sub-exposure
+// poses, evenly spread over it, as the image motion needs.
+cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
+                         const Illumination& illumination, const Trajectory& trajectory,
+                         const SE3& T_b_c, double t_s, double exposure_s, uint64_t noise_seed) {
+  auto pose = [&](double t) {
+    const TrajectoryPoint p = trajectory.evaluate(t);
+    return SE3(p.q_w_b, p.p_w_b) * T_b_c;
+  };
+  const int n = exposure_s > 0.0 ? renderer.blurSamples(scene, pose(t_s - 0.5 * exposure_s),
+                                                        pose(t_s + 0.5 * exposure_s))
+                                 : 1;
+  std::vector<SE3> T_w_c;
+  for (int j = 0; j < n; ++j) T_w_c.push_back(pose(t_s + ((j + 0.5) / n - 0.5) * exposure_s));
+  return renderer.render(scene, illumination, T_w_c, t_s, noise_seed);
+}
+
 }  // namespace
 
 SimParams loadSimParams(const ConfigSection& root) {
@@ -309,27 +326,14 @@ void simulate(const SimParams& params, const std::string& out_dir,
     if (params.rtk.enabled && k % rtk_every == 0) writer.addRtk(rtk.measure(t_ns, truth));
     if (k % frame_every != 0) continue;
 
-    auto pose = [&](double t, const SE3& T_b_c) {
-      const TrajectoryPoint p = trajectory.evaluate(t);
-      return SE3(p.q_w_b, p.p_w_b) * T_b_c;
-    };
+    // Noise streams differ per sample index and camera (k < 1000003 / 2 for any scenario).
+    const uint64_t noise_seed = params.seed * 1000003ull + static_cast<uint64_t>(k) * 2;
     StereoFrame frame;
     frame.t_ns = t_ns;
-    const CameraRenderer* renderers[2] = {&left, &right};
-    const SE3* T_b_c[2] = {&calib.cam0.T_b_c, &calib.cam1.T_b_c};
-    cv::Mat* images[2] = {&frame.left, &frame.right};
-    for (int cam = 0; cam < 2; ++cam) {
-      const int n = exposure_s > 0.0 ? renderers[cam]->blurSamples(
-                                           *scene, pose(t_s - 0.5 * exposure_s, *T_b_c[cam]),
-                                           pose(t_s + 0.5 * exposure_s, *T_b_c[cam]))
-                                     : 1;
-      std::vector<SE3> T_w_c;
-      for (int j = 0; j < n; ++j) {
-        T_w_c.push_back(pose(t_s + ((j + 0.5) / n - 0.5) * exposure_s, *T_b_c[cam]));
-      }
-      const uint64_t noise_seed = params.seed * 1000003ull + static_cast<uint64_t>(k) * 2 + cam;
-      *images[cam] = renderers[cam]->render(*scene, illumination, T_w_c, t_s, noise_seed);
-    }
+    frame.left = renderExposure(left, *scene, illumination, trajectory, calib.cam0.T_b_c, t_s,
+                                exposure_s, noise_seed);
+    frame.right = renderExposure(right, *scene, illumination, trajectory, calib.cam1.T_b_c, t_s,
+                                 exposure_s, noise_seed + 1);
     writer.addStereoFrame(frame);
     ++frames_done;
     if (progress) progress(frames_done, num_frames);
