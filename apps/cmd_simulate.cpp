@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -34,15 +35,18 @@ void runSimulate(const SimulateOptions& options) {
 
   // Progress only on a terminal, so that CI logs stay quiet.
   const bool tty = isatty(fileno(stderr)) != 0;
-  const auto start = std::chrono::steady_clock::now();
   std::function<void(size_t, size_t)> progress;
   if (tty) {
-    progress = [start](size_t done, size_t total) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double rate = done / std::max(elapsed, 1e-9);
+    // The rate counts from the first frame, after the scene's textures are built.
+    auto first = std::make_shared<std::chrono::steady_clock::time_point>();
+    progress = [first](size_t done, size_t total) {
+      const auto now = std::chrono::steady_clock::now();
+      if (done == 1) *first = now;
+      const double elapsed = std::chrono::duration<double>(now - *first).count();
+      const double rate = elapsed > 0.0 ? static_cast<double>(done - 1) / elapsed : 0.0;
+      const double eta = rate > 0.0 ? static_cast<double>(total - done) / rate : 0.0;
       std::fprintf(stderr, "\rsimulate: %zu/%zu frames, %.1f frames/s, ETA %.0f s   ", done, total,
-                   rate, (total - done) / std::max(rate, 1e-9));
+                   rate, eta);
       if (done == total) std::fprintf(stderr, "\n");
     };
   }
