@@ -1,13 +1,10 @@
-#include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/progress.h"
 #include "io/config.h"
 #include "sim/simulate.h"
 
@@ -33,24 +30,8 @@ void runSimulate(const SimulateOptions& options) {
   const sim::SimParams params = sim::loadSimParams(config.root());
   config.checkAllKeysUsed();
 
-  // Progress only on a terminal, so that CI logs stay quiet.
-  const bool tty = isatty(fileno(stderr)) != 0;
-  std::function<void(size_t, size_t)> progress;
-  if (tty) {
-    // The rate counts from the first frame, after the scene's textures are built.
-    auto first = std::make_shared<std::chrono::steady_clock::time_point>();
-    progress = [first](size_t done, size_t total) {
-      const auto now = std::chrono::steady_clock::now();
-      if (done == 1) *first = now;
-      const double elapsed = std::chrono::duration<double>(now - *first).count();
-      const double rate = elapsed > 0.0 ? static_cast<double>(done - 1) / elapsed : 0.0;
-      const double eta = rate > 0.0 ? static_cast<double>(total - done) / rate : 0.0;
-      std::fprintf(stderr, "\rsimulate: %zu/%zu frames, %.1f frames/s, ETA %.0f s   ", done, total,
-                   rate, eta);
-      if (done == total) std::fprintf(stderr, "\n");
-    };
-  }
-  sim::simulate(params, options.out, progress);
+  Progress progress("simulate", "frames");
+  sim::simulate(params, options.out, progress.callback());
   std::cout << options.out << "\n";
 }
 
