@@ -53,23 +53,21 @@ void renderPair(benchmark::State& state, SceneType type, double height_m, double
   state.counters["frames_per_s"] = benchmark::Counter(frame, benchmark::Counter::kIsRate);
 }
 
-void BM_RenderHelipadHover5m(benchmark::State& state) {
+void renderHelipadHover5m(benchmark::State& state) {
   renderPair(state, SceneType::kHelipad, 5.0, 0.0);
 }
-void BM_RenderHelipadFlight10m(benchmark::State& state) {
+void renderHelipadFlight10m(benchmark::State& state) {
   renderPair(state, SceneType::kHelipad, 10.0, 8.0);
 }
-void BM_RenderHelipadRest(benchmark::State& state) {
+void renderHelipadRest(benchmark::State& state) {
   renderPair(state, SceneType::kHelipad, 0.18, 0.0);
 }
-void BM_RenderAsphaltFlight10m(benchmark::State& state) {
+void renderAsphaltFlight10m(benchmark::State& state) {
   renderPair(state, SceneType::kAsphalt, 10.0, 8.0);
 }
-void BM_RenderLawnHover5m(benchmark::State& state) {
-  renderPair(state, SceneType::kLawn, 5.0, 0.0);
-}
+void renderLawnHover5m(benchmark::State& state) { renderPair(state, SceneType::kLawn, 5.0, 0.0); }
 
-void BM_PngEncode(benchmark::State& state) {
+void pngEncode(benchmark::State& state) {
   const Setup setup(SceneType::kHelipad);
   const Illumination illumination(setup.params.illumination, 1);
   const CameraRenderer left(setup.calib.cam0.model, setup.params.render, 1.0);
@@ -83,12 +81,12 @@ void BM_PngEncode(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_RenderHelipadHover5m)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderHelipadFlight10m)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderHelipadRest)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderAsphaltFlight10m)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderLawnHover5m)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PngEncode)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderHelipadHover5m)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderHelipadFlight10m)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderHelipadRest)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderAsphaltFlight10m)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderLawnHover5m)->Unit(benchmark::kMillisecond);
+BENCHMARK(pngEncode)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

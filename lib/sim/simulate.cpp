@@ -11,7 +11,7 @@ namespace hvio::sim {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
-constexpr int kWaypointColumns = 5;  // t_s, east_m, north_m, up_m, yaw_deg
+constexpr size_t kWaypointColumns = 5;  // t_s, east_m, north_m, up_m, yaw_deg
 
 template <int N>
 void getVector(const ConfigSection& section, const std::string& key,
@@ -205,6 +205,7 @@ cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
                                                         pose(t_s + 0.5 * exposure_s))
                                  : 1;
   std::vector<SE3> T_w_c;
+  T_w_c.reserve(n);
   for (int j = 0; j < n; ++j) T_w_c.push_back(pose(t_s + ((j + 0.5) / n - 0.5) * exposure_s));
   return renderer.render(scene, illumination, T_w_c, t_s, noise_seed);
 }
