@@ -1,12 +1,10 @@
-#include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/progress.h"
 #include "io/config.h"
 #include "sim/simulate.h"
 
@@ -32,21 +30,8 @@ void runSimulate(const SimulateOptions& options) {
   const sim::SimParams params = sim::loadSimParams(config.root());
   config.checkAllKeysUsed();
 
-  // Progress only on a terminal, so that CI logs stay quiet.
-  const bool tty = isatty(fileno(stderr)) != 0;
-  const auto start = std::chrono::steady_clock::now();
-  std::function<void(size_t, size_t)> progress;
-  if (tty) {
-    progress = [start](size_t done, size_t total) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double rate = done / std::max(elapsed, 1e-9);
-      std::fprintf(stderr, "\rsimulate: %zu/%zu frames, %.1f frames/s, ETA %.0f s   ", done, total,
-                   rate, (total - done) / std::max(rate, 1e-9));
-      if (done == total) std::fprintf(stderr, "\n");
-    };
-  }
-  sim::simulate(params, options.out, progress);
+  Progress progress("simulate", "frames");
+  sim::simulate(params, options.out, progress.callback());
   std::cout << options.out << "\n";
 }
 
