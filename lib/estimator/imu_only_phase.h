@@ -29,7 +29,6 @@ class ImuOnlyPhase {
   // States answered since the last call, in request order.
   std::vector<NavState> takeStates();
   const std::optional<imu::StaticAlignment>& alignment() const { return alignment_; }
-  bool hasImu() const { return propagator_.has_value() || !aligner_.samples().empty(); }
 
  private:
   void startPropagation();

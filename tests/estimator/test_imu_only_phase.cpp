@@ -53,7 +53,6 @@ TEST(ImuOnlyPhase, AnswersEveryRequestInOrder) {
 TEST(ImuOnlyPhase, ShortDataAlignsOnWhatThereIs) {
   const test::AnalyticTrajectory traj;
   ImuOnlyPhase phase{imu::ImuParams()};
-  EXPECT_FALSE(phase.hasImu());
   for (const ImuSample& sample : traj.samples(-1.0, -0.5, kRateHz, kT0Ns)) phase.addImu(sample);
   phase.requestState(kT0Ns + 100'000'000);
   EXPECT_FALSE(phase.alignment().has_value());
