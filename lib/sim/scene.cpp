@@ -57,13 +57,19 @@ class HelipadScene : public Scene {
   static constexpr double kApronHalfM = 20.0;
 
   static double paintCoverage(double x, double y, double w) {
-    // "H" (bars 0.4 m wide, 3 m tall), ring of radius 3.5 m, apron border, taxi line south.
-    double c = boxCoverage(x, y, -0.75, 0.0, 0.2, 1.5, w);
-    c = std::max(c, boxCoverage(x, y, 0.75, 0.0, 0.2, 1.5, w));
-    c = std::max(c, boxCoverage(x, y, 0.0, 0.0, 0.55, 0.2, w));
-    c = std::max(c, edgeCoverage(0.15 - std::abs(std::sqrt(x * x + y * y) - 3.5), w));
-    c = std::max(c, edgeCoverage(0.1 - std::abs(std::max(std::abs(x), std::abs(y)) - 19.5), w));
-    c = std::max(c, boxCoverage(x, y, 0.0, -11.6, 0.075, 7.6, w));
+    // "H" (bars 0.4 m wide, 3 m tall) inside a ring of radius 3.5 m, the apron border, a
+    // taxi line to the south; each shape is evaluated only within its bounding box.
+    const double ax = std::abs(x), ay = std::abs(y);
+    double c = 0.0;
+    if (ax < 3.65 + w && ay < 3.65 + w) {
+      c = std::max(boxCoverage(ax, y, 0.75, 0.0, 0.2, 1.5, w),
+                   boxCoverage(x, y, 0.0, 0.0, 0.55, 0.2, w));
+      c = std::max(c, edgeCoverage(0.15 - std::abs(std::sqrt(x * x + y * y) - 3.5), w));
+    }
+    const double r_square = std::max(ax, ay);
+    if (r_square > 19.4 - w) c = std::max(c, edgeCoverage(0.1 - std::abs(r_square - 19.5), w));
+    if (ax < 0.075 + w && y < -3.9 + w)
+      c = std::max(c, boxCoverage(x, y, 0.0, -11.6, 0.075, 7.6, w));
     return c;
   }
 
@@ -116,7 +122,8 @@ class LawnScene : public Scene {
     const int steps = std::clamp(static_cast<int>(std::ceil(horizontal / step_xy)), 1, 96);
     const double dt = (t_bottom - t_top) / steps;
     auto gap = [&](double tt) {
-      return o.z() + tt * d.z() - height_.sampleLog2(o.x() + tt * d.x(), o.y() + tt * d.y(), lfp);
+      return o.z() + tt * d.z() -
+             height_.sampleCoarserLevel(o.x() + tt * d.x(), o.y() + tt * d.y(), lfp);
     };
     double t0 = t_top, g0 = gap(t0);
     if (g0 <= 0.0) {
@@ -154,7 +161,7 @@ class LawnScene : public Scene {
     const double lfp = std::log2(fp);
     const double h = height_.sampleLog2(x, y, lfp);
     // Lit blade tips are brighter than the shaded ground between them.
-    const double value = 0.22 + 0.05 * layers_.coarse.sampleLog2(x, y, lfp) +
+    const double value = 0.3 + 0.05 * layers_.coarse.sampleLog2(x, y, lfp) +
                          0.05 * layers_.mid.sampleLog2(x, y, lfp) +
                          0.09 * std::tanh(2.0 * layers_.fine.sampleLog2(x, y, lfp)) +
                          0.6 * (h - kMeanHeightM);

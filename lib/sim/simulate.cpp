@@ -11,7 +11,7 @@ namespace hvio::sim {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
-constexpr int kWaypointColumns = 5;  // t_s, east_m, north_m, up_m, yaw_deg
+constexpr size_t kWaypointColumns = 5;  // t_s, east_m, north_m, up_m, yaw_deg
 
 template <int N>
 void getVector(const ConfigSection& section, const std::string& key,
@@ -115,6 +115,8 @@ void loadRender(const ConfigSection& s, double frame_period_s, CameraRenderParam
     throw s.error("max_blur_samples", "must lie in [1, 64]");
   }
   getPositive(s, "blur_sample_spacing_px", &r->blur_sample_spacing_px);
+  s.get("threads", &r->threads);
+  if (r->threads < 1 || r->threads > 256) throw s.error("threads", "must lie in [1, 256]");
 }
 
 void loadIllumination(const ConfigSection& s, IlluminationParams* p) {
@@ -188,6 +190,24 @@ int64_t ratio(const ConfigSection& section, const std::string& key, int64_t peri
     throw section.error(key, "must divide the IMU rate (imu.rate_hz) exactly");
   }
   return period_ns / imu_period_ns;
+}
+
+// One camera's image with time stamp t_s in the middle of the exposure: as many sub-exposure
+// poses, evenly spread over it, as the image motion needs.
+cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
+                         const Illumination& illumination, const Trajectory& trajectory,
+                         const SE3& T_b_c, double t_s, double exposure_s, uint64_t noise_seed) {
+  auto pose = [&](double t) {
+    const TrajectoryPoint p = trajectory.evaluate(t);
+    return SE3(p.q_w_b, p.p_w_b) * T_b_c;
+  };
+  const int n = exposure_s > 0.0 ? renderer.blurSamples(scene, pose(t_s - 0.5 * exposure_s),
+                                                        pose(t_s + 0.5 * exposure_s))
+                                 : 1;
+  std::vector<SE3> T_w_c;
+  T_w_c.reserve(n);
+  for (int j = 0; j < n; ++j) T_w_c.push_back(pose(t_s + ((j + 0.5) / n - 0.5) * exposure_s));
+  return renderer.render(scene, illumination, T_w_c, t_s, noise_seed);
 }
 
 }  // namespace
@@ -280,7 +300,9 @@ void simulate(const SimParams& params, const std::string& out_dir,
   const int64_t frame_every = std::llround(1e9 / params.rig.rate_hz) / imu_period_ns;
   const int64_t rtk_every = std::llround(1e9 / params.rtk.rate_hz) / imu_period_ns;
   const double duration_s = params.duration_s > 0.0 ? params.duration_s : trajectory.endTime();
-  const int64_t num_imu = static_cast<int64_t>(std::floor(duration_s * params.imu.rate_hz)) + 1;
+  // The epsilon keeps 4.35 s * 200 Hz = 869.99999... from dropping the last sample.
+  const int64_t num_imu =
+      static_cast<int64_t>(std::floor(duration_s * params.imu.rate_hz + 1e-6)) + 1;
   const size_t num_frames = static_cast<size_t>((num_imu - 1) / frame_every + 1);
   const int64_t t0_ns = secondsToNs(params.start_time_s);
   const double exposure_s = params.render.exposure_ms * 1e-3;
@@ -305,27 +327,14 @@ void simulate(const SimParams& params, const std::string& out_dir,
     if (params.rtk.enabled && k % rtk_every == 0) writer.addRtk(rtk.measure(t_ns, truth));
     if (k % frame_every != 0) continue;
 
-    auto pose = [&](double t, const SE3& T_b_c) {
-      const TrajectoryPoint p = trajectory.evaluate(t);
-      return SE3(p.q_w_b, p.p_w_b) * T_b_c;
-    };
+    // Noise streams differ per sample index and camera (k < 1000003 / 2 for any scenario).
+    const uint64_t noise_seed = params.seed * 1000003ull + static_cast<uint64_t>(k) * 2;
     StereoFrame frame;
     frame.t_ns = t_ns;
-    const CameraRenderer* renderers[2] = {&left, &right};
-    const SE3* T_b_c[2] = {&calib.cam0.T_b_c, &calib.cam1.T_b_c};
-    cv::Mat* images[2] = {&frame.left, &frame.right};
-    for (int cam = 0; cam < 2; ++cam) {
-      const int n = exposure_s > 0.0 ? renderers[cam]->blurSamples(
-                                           *scene, pose(t_s - 0.5 * exposure_s, *T_b_c[cam]),
-                                           pose(t_s + 0.5 * exposure_s, *T_b_c[cam]))
-                                     : 1;
-      std::vector<SE3> T_w_c;
-      for (int j = 0; j < n; ++j) {
-        T_w_c.push_back(pose(t_s + ((j + 0.5) / n - 0.5) * exposure_s, *T_b_c[cam]));
-      }
-      const uint64_t noise_seed = params.seed * 1000003ull + static_cast<uint64_t>(k) * 2 + cam;
-      *images[cam] = renderers[cam]->render(*scene, illumination, T_w_c, t_s, noise_seed);
-    }
+    frame.left = renderExposure(left, *scene, illumination, trajectory, calib.cam0.T_b_c, t_s,
+                                exposure_s, noise_seed);
+    frame.right = renderExposure(right, *scene, illumination, trajectory, calib.cam1.T_b_c, t_s,
+                                 exposure_s, noise_seed + 1);
     writer.addStereoFrame(frame);
     ++frames_done;
     if (progress) progress(frames_done, num_frames);

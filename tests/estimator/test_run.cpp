@@ -148,10 +148,54 @@ TEST_F(RunTest, BadInputThrowsInputErrorAndWritesNothing) {
   test::expectInputError([&] { runEstimator(bad_config); });
   expectNoOutput();
 
+  EXPECT_EQ(test::expectInputError([&] { runEstimator(options("no/such/parent/run")); }).field(),
+            "--out");
+  test::writeText(tmp_ / "a_file", "x");
+  EXPECT_EQ(test::expectInputError([&] { runEstimator(options("a_file")); }).field(), "--out");
+  EXPECT_EQ(test::readText(tmp_ / "a_file"), "x");
+
   // An existing folder that is not a run is never replaced.
   test::writeText(tmp_ / "run/precious.txt", "keep me");
   test::expectInputError([&] { runEstimator(options("run")); });
   EXPECT_EQ(test::readText(tmp_ / "run/precious.txt"), "keep me");
+}
+
+// Replaces the first `from` in the dataset file `name` (under mav0/) by `to`; returns its path.
+std::string editDatasetFile(const std::string& dataset, const std::string& name,
+                            const std::string& from, const std::string& to) {
+  std::string path = dataset + "/mav0/" + name;
+  std::string text = test::readText(path);
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  test::writeText(path, text);
+  return path;
+}
+
+TEST_F(RunTest, ImagesOfAnotherSizeThanCalibratedAreBadInput) {
+  const std::string yaml = editDatasetFile(dataset(), "cam1/sensor.yaml", "resolution: [320, 200]",
+                                           "resolution: [640, 400]");
+  const InputError e = test::expectInputError([&] { runEstimator(options("run")); });
+  EXPECT_EQ(e.file(), yaml);
+  EXPECT_EQ(e.field(), "resolution");
+  EXPECT_FALSE(fs::exists(tmp_ / "run"));
+}
+
+TEST_F(RunTest, AnImuThatIsNotTheBodyIsBadInput) {
+  const std::string yaml =
+      editDatasetFile(dataset(), "imu0/sensor.yaml", "data: [1, 0, 0, 0,", "data: [1, 0, 0, 0.1,");
+  const InputError e = test::expectInputError([&] { runEstimator(options("run")); });
+  EXPECT_EQ(e.file(), yaml);
+  EXPECT_EQ(e.field(), "T_BS");
+}
+
+TEST_F(RunTest, ADatasetWithoutImuIsBadInput) {
+  test::writeText(dataset() + "/mav0/imu0/data.csv",
+                  "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+                  "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n");
+  const InputError e = test::expectInputError([&] { runEstimator(options("run")); });
+  EXPECT_EQ(e.file(), dataset() + "/mav0/imu0/data.csv");
+  EXPECT_FALSE(fs::exists(tmp_ / "run"));
 }
 
 // The command line maps InputError to exit code 2 and success to 0.

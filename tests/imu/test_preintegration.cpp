@@ -42,7 +42,7 @@ TEST(Preintegration, DeltasMatchTheTruth) {
   const double T = t_j - t_i;
   EXPECT_NEAR(p.dtSeconds(), T, 1e-12);
   const Mat3 R_i = traj.attitude(t_i).toRotationMatrix();
-  const Vec3 g = traj.gravity();
+  const Vec3& g = traj.gravity();
   const Quat dq_true(R_i.transpose() * traj.attitude(t_j).toRotationMatrix());
   const Vec3 dv_true = R_i.transpose() * (traj.velocity(t_j) - traj.velocity(t_i) - g * T);
   const Vec3 dp_true = R_i.transpose() * (traj.position(t_j) - traj.position(t_i) -
@@ -62,7 +62,7 @@ TEST(Preintegration, BiasJacobiansMatchNumericDifferentiation) {
   b0.gyro_radps = Vec3(0.01, -0.02, 0.005);
   b0.accel_mps2 = Vec3(0.1, 0.05, -0.08);
   const Preintegration p = integrate(samples, b0);
-  const Quat q0 = p.deltaQ();
+  const Quat& q0 = p.deltaQ();
   const auto deltas_at = [&](const Vec6& d) {
     ImuBias b = b0;
     b.gyro_radps += d.head<3>();
@@ -150,6 +150,21 @@ TEST(Preintegration, CovarianceMatchesMonteCarlo) {
     const double predicted = reference.covariance()(k, k);
     EXPECT_NEAR(sample_cov(k, k) / predicted, 1.0, 0.25) << "state " << k;
   }
+}
+
+TEST(Preintegration, SqrtInformationWhitensTheCovariance) {
+  const test::AnalyticTrajectory traj;
+  Preintegration p = integrate(traj.samples(0.2, 0.7, kRateHz, kT0Ns), ImuBias());
+  const auto check = [](const Preintegration& q) {
+    const Mat15& U = q.sqrtInformation();
+    EXPECT_LT((U * q.covariance() * U.transpose() - Mat15::Identity()).norm(), 1e-6);
+    EXPECT_LT(U.triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm(), 1e-15);
+  };
+  check(p);
+  ImuBias b;
+  b.gyro_radps = Vec3(0.01, 0, 0);
+  p.repropagate(b);
+  check(p);
 }
 
 TEST(Preintegration, RejectsSamplesOutOfOrder) {

@@ -75,13 +75,24 @@ TEST(SimParams, InvalidValuesNameTheirKey) {
            {"camera.distortion=[1, 2]", "camera.distortion"},
            {"render.exposure_ms=60", "render.exposure_ms"},
            {"render.max_blur_samples=0", "render.max_blur_samples"},
+           {"render.threads=0", "render.threads"},
            {"scene_texture.size=1000", "scene_texture.size"},
            {"trajectory.waypoints=[0, 0, 0, 1]", "trajectory.waypoints"},
            {"trajectory.waypoints=[0, 0, 0, 1, 0, 0, 0, 0, 2, 0]", "trajectory.waypoints"},
            {"trajectory.waypoints=[1, 0, 0, 1, 0, 2, 0, 0, 2, 0]", "trajectory.waypoints"},
            {"trajectory.waypoints=[0, 0, 0, 1, 0, 2, 0, 0, -1, 0]", "trajectory.waypoints"},
            {"trajectory.vibration.frequencies_hz=[40, -1]", "trajectory.vibration.frequencies_hz"},
-           {"rtk.origin_latitude_deg=95", "rtk.origin_latitude_deg"}}) {
+           {"rtk.origin_latitude_deg=95", "rtk.origin_latitude_deg"},
+           {"start_time_s=-1", "start_time_s"},
+           {"camera.width=9000", "camera.width"},
+           {"camera.height=8", "camera.height"},
+           {"camera.rate_hz=16", "camera.rate_hz"},  // 62.5 ms is not a multiple of 5 ms
+           {"rtk.sigma_horizontal_m=-0.1", "rtk.sigma_horizontal_m"},
+           {"render.vignetting=1.5", "render.vignetting"},
+           {"render.brightness=0", "render.brightness"},
+           {"illumination.cloud_cover=2", "illumination.cloud_cover"},
+           {"imu.noise=maybe", "imu.noise"},
+           {"trajectory.vibration.ramp_s=0", "trajectory.vibration.ramp_s"}}) {
     const InputError e = test::expectInputError(
         [&] { test::loadScenario("configs/sim/vertical_takeoff.yaml", {bad.assignment}); });
     EXPECT_EQ(e.field(), bad.field) << bad.assignment << ": " << e.what();
@@ -158,6 +169,14 @@ TEST(Simulate, DurationLongerThanTheTrajectoryHoldsTheLastWaypoint) {
   ASSERT_EQ(gt.size(), 301u);
   EXPECT_NEAR(gt.back().p_w_b.z(), 0.5, 1e-3);
   EXPECT_LT(gt.back().v_w_b.norm(), 0.01);  // vibration only
+}
+
+TEST(Simulate, DurationIsNotShortenedByRounding) {
+  test::TempDir dir;
+  std::vector<std::string> overrides = test::smallSimOverrides();
+  overrides.push_back("duration_s=1.15");  // 1.15 * 200 = 229.99999999999997 in doubles
+  simulate(test::loadScenario("configs/sim/vertical_takeoff.yaml", overrides), dir / "ds");
+  EXPECT_EQ(readStateCsv(dir / "ds/mav0/state_groundtruth_estimate0/data.csv").states.size(), 231u);
 }
 
 TEST(Simulate, RefusesToReplaceSomethingThatIsNotADataset) {
