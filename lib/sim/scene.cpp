@@ -16,8 +16,8 @@ double boxCoverage(double x, double y, double cx, double cy, double half_x, doub
 }
 
 // Texture layers shared by all scenes: coarse patches (0.12 m texels, 246 m period), mid-scale
-// stains (1.6 cm, 33 m) and fine grain (1 mm, 2 m); rotated differently so that their periods
-// never line up.
+// stains (1.6 cm, 33 m) and fine grain (0.5 mm, 1 m: finer than the defocus blur of the resting
+// camera); rotated differently so that their periods never line up.
 struct Layers {
   MipTexture coarse, mid, fine;
   Layers(const SceneParams& params, uint64_t seed, double fine_min_wavelength,
@@ -26,13 +26,13 @@ struct Layers {
     coarse = MipTexture(spectralNoise(n, seed + 1, 3.0, n / 4.0, 0.8), 0.12, 0.31, Vec2(17, 5));
     mid = MipTexture(spectralNoise(n, seed + 2, 2.0, 64.0, 0.6), 0.016, -0.57, Vec2(3.1, 7.7));
     fine = MipTexture(spectralNoise(n, seed + 3, fine_min_wavelength, fine_max_wavelength, 0.5),
-                      0.001, 1.13, Vec2(0.37, 0.81));
+                      0.0005, 1.13, Vec2(0.37, 0.81));
   }
 };
 
 class HelipadScene : public Scene {
  public:
-  HelipadScene(const SceneParams& params, uint64_t seed) : layers_(params, seed, 2.0, 48.0) {}
+  HelipadScene(const SceneParams& params, uint64_t seed) : layers_(params, seed, 2.0, 96.0) {}
 
   double albedo(double x, double y, double fp) const override {
     const double lfp = std::log2(fp);
@@ -78,10 +78,10 @@ class HelipadScene : public Scene {
 
 class AsphaltScene : public Scene {
  public:
-  AsphaltScene(const SceneParams& params, uint64_t seed) : layers_(params, seed, 2.0, 8.0) {}
+  AsphaltScene(const SceneParams& params, uint64_t seed) : layers_(params, seed, 2.0, 16.0) {}
 
   double albedo(double x, double y, double fp) const override {
-    // Aggregate stones (2-8 mm) in dark binder, patches and repairs at larger scales.
+    // Sand and aggregate stones (1-8 mm) in dark binder, patches and repairs at larger scales.
     const double lfp = std::log2(fp);
     const double value = 0.28 + 0.05 * layers_.coarse.sampleLog2(x, y, lfp) +
                          0.035 * layers_.mid.sampleLog2(x, y, lfp) +
@@ -103,7 +103,7 @@ class AsphaltScene : public Scene {
 class LawnScene : public Scene {
  public:
   LawnScene(const SceneParams& params, uint64_t seed)
-      : layers_(params, seed, 2.0, 24.0),
+      : layers_(params, seed, 2.0, 48.0),
         // Grass relief: 4 mm texels, clumps of 1.2-24 cm, heights clipped to [0, 0.2] m.
         height_(shapeHeights(spectralNoise(params.texture_size, seed + 4, 3.0, 60.0, 0.7)), 0.004,
                 0.77, Vec2(0.11, 0.53)) {}

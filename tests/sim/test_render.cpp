@@ -114,6 +114,28 @@ TEST(Renderer, RestingRigSeesLittleStereoOverlapAndBlur) {
   EXPECT_GT(seen, 0);
 }
 
+TEST(Renderer, DefocusBlursTheGroundCloseToTheLens) {
+  // At rest the ground is 10 cm from a lens focused at 8 m: about 4 px of defocus, which
+  // must remove most of the image's fine detail compared with a pinhole (aperture 0): the
+  // finest grain has 1 mm (4 px) wavelength, which a 4 px blur circle nearly erases.
+  RenderSetup setup;
+  setup.params.scene = SceneType::kAsphalt;  // grain everywhere, no paint
+  setup.scene = makeScene(setup.params);
+  setup.params.render.read_noise_dn = 0.0;
+  setup.params.render.shot_noise_dn = 0.0;
+  CameraRenderParams pinhole = setup.params.render;
+  pinhole.aperture_mm = 0.0;
+  const Illumination illumination(setup.params.illumination, 1);
+  const SE3 T_w_c = SE3(Quat::Identity(), Vec3(0, 0, 0.18)) * setup.calib.cam0.T_b_c;
+  auto detail = [&](const CameraRenderParams& params) {
+    const CameraRenderer renderer(setup.calib.cam0.model, params, 1.0);
+    cv::Mat laplacian;
+    cv::Laplacian(renderer.render(*setup.scene, illumination, {T_w_c}, 0.0, 1), laplacian, CV_32F);
+    return cv::norm(laplacian, cv::NORM_L1);
+  };
+  EXPECT_LT(detail(setup.params.render), 0.5 * detail(pinhole));
+}
+
 // Runs the simulator for a short sequence and returns the dataset folder.
 void simulateShort(const std::string& dir, const std::vector<std::string>& extra) {
   std::vector<std::string> overrides = test::smallSimOverrides();
