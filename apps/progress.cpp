@@ -28,8 +28,10 @@ void Progress::update(size_t done, size_t total) {
   const double eta_s = rate > 0.0 ? static_cast<double>(total - done) / rate : 0.0;
   std::fprintf(stderr, "\r%s %zu/%zu %s  %.1f/s  ETA %.0f s   ", label_.c_str(), done, total,
                unit_.c_str(), rate, eta_s);
+  drawn_ = done < total;
+  // Finished: end the line so that the next log line starts on its own.
+  if (!drawn_) std::fputc('\n', stderr);
   std::fflush(stderr);
-  drawn_ = true;
 }
 
 std::function<void(size_t, size_t)> Progress::callback() {
