@@ -123,46 +123,9 @@ const char* toString(TimeUnit unit) { return unit == TimeUnit::kSeconds ? "s" : 
 
 int64_t parseSecondsToNs(const std::string& text, const std::string& file, int line,
                          const std::string& field) {
-  const auto bad = [&] {
-    return InputError(file, line, field, "'" + text + "' is not a time in s");
-  };
-  if (text.find_first_of("eE") != std::string::npos) {
-    char* end = nullptr;
-    const long double d = std::strtold(text.c_str(), &end);
-    if (end != text.c_str() + text.size() || !std::isfinite(static_cast<double>(d)) ||
-        std::abs(d) > 9.2e9L) {
-      throw bad();
-    }
-    return static_cast<int64_t>(std::llround(static_cast<double>(d * 1e9L)));
-  }
-  // Digits only, so a 19-digit seconds.nanoseconds value keeps every digit (a double has 15-16).
-  size_t i = 0;
-  const bool negative = !text.empty() && text[0] == '-';
-  if (negative || (!text.empty() && text[0] == '+')) i = 1;
-  int64_t whole = 0;
-  int64_t frac_ns = 0;
-  int whole_digits = 0;
-  int frac_digits = 0;
-  bool round_up = false;
-  for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]));
-       ++i, ++whole_digits) {
-    if (whole_digits >= 10) throw bad();
-    whole = whole * 10 + (text[i] - '0');
-  }
-  if (i < text.size() && text[i] == '.') {
-    for (++i; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) {
-      if (frac_digits < 9) {
-        frac_ns = frac_ns * 10 + (text[i] - '0');
-      } else if (frac_digits == 9) {
-        round_up = text[i] >= '5';
-      }
-      ++frac_digits;
-    }
-  }
-  if (i != text.size() || whole_digits + frac_digits == 0) throw bad();
-  for (int d = std::min(frac_digits, 9); d < 9; ++d) frac_ns *= 10;
-  const int64_t ns = whole * kNsPerSecond + frac_ns + (round_up ? 1 : 0);
-  return negative ? -ns : ns;
+  const std::optional<int64_t> t_ns = hvio::parseSecondsToNs(text);
+  if (!t_ns) throw InputError(file, line, field, "'" + text + "' is not a time in s");
+  return *t_ns;
 }
 
 TrajectoryFile readTrajectoryFile(const std::string& path) {

@@ -1,3 +1,3 @@
 hvio_add_module(core
-  SOURCES camera.cpp error.cpp lie.cpp
+  SOURCES camera.cpp error.cpp lie.cpp time.cpp
   DEPENDS Eigen3::Eigen opencv_core)

@@ -91,7 +91,12 @@ StateTrajectory readTum(const std::string& path) {
   while (reader.next(&row)) {
     row.expectColumns(kTumColumns);
     NavState s;
-    s.t_ns = secondsToNs(row.number(0, "t"));
+    const std::optional<int64_t> t_ns = parseSecondsToNs(row.text(0));
+    if (!t_ns) {
+      throw InputError(path, row.line(), "column 1 (t)",
+                       "'" + row.text(0) + "' is not a time in s");
+    }
+    s.t_ns = *t_ns;
     if (!traj.states.empty()) checkIncreasing(row, traj.states.back().t_ns, s.t_ns);
     s.p_w_b = vec3At(row, 1, kTumColumns);
     const Quat q(row.number(7, "qw"), row.number(4, "qx"), row.number(5, "qy"),
@@ -110,9 +115,13 @@ void writeTum(const std::string& path, const std::vector<NavState>& states) {
     out << "# timestamp[s] tx ty tz qx qy qz qw\n";
     for (const NavState& s : states) {
       const Quat& q = s.q_w_b;
-      out << std::fixed << std::setprecision(9) << nsToSeconds(s.t_ns) << ' ' << s.p_w_b.x() << ' '
-          << s.p_w_b.y() << ' ' << s.p_w_b.z() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z()
-          << ' ' << q.w() << '\n';
+      // Seconds from the integer nanoseconds, so all 9 decimals are exact (a double is not).
+      const int64_t whole_s = s.t_ns / kNsPerSecond;
+      const int64_t frac_ns = s.t_ns % kNsPerSecond;
+      out << (s.t_ns < 0 && whole_s == 0 ? "-" : "") << whole_s << '.' << std::setw(9)
+          << std::setfill('0') << std::abs(frac_ns) << std::setfill(' ') << std::fixed
+          << std::setprecision(9) << ' ' << s.p_w_b.x() << ' ' << s.p_w_b.y() << ' ' << s.p_w_b.z()
+          << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
     }
   });
 }

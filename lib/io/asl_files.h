@@ -20,7 +20,8 @@ struct StateTrajectory {
 StateTrajectory readStateCsv(const std::string& path);
 void writeStateCsv(const std::string& path, const std::vector<NavState>& states);
 
-// TUM: "t[s] x y z qx qy qz qw", space separated, '#' comments.
+// TUM as evo and rpg_trajectory_evaluation read it: "t[s] x y z qx qy qz qw", blank separated,
+// seconds with 9 decimals, exact both ways. (eval/trajectory.h also detects the format and unit.)
 StateTrajectory readTum(const std::string& path);
 void writeTum(const std::string& path, const std::vector<NavState>& states);
 

@@ -56,7 +56,7 @@ TEST_F(RunTest, WritesEveryOutput) {
     // At rest with noise-free IMU: the aligned dead reckoning stays at the origin.
     EXPECT_LT(s.p_w_b.norm(), 1e-6) << k;
     EXPECT_LT(s.v_w_b.norm(), 1e-6) << k;
-    EXPECT_LT(std::abs(tum.states[k].t_ns - s.t_ns), 1000);  // TUM keeps 9 decimals of seconds
+    EXPECT_EQ(tum.states[k].t_ns, s.t_ns);  // TUM keeps all 9 decimals of seconds
   }
 
   CsvReader features(run + "/features.csv");

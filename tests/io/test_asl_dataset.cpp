@@ -184,25 +184,29 @@ TEST_F(AslDatasetTest, UnfinishedWriterLeavesNothing) {
   EXPECT_FALSE(std::filesystem::exists(tmp / "partial.partial"));
 }
 
-TEST(AslFiles, TumRoundTrip) {
+TEST(AslFiles, TumTimestampsAreExactSeconds) {
   test::TempDir tmp;
-  std::vector<NavState> states(3);
-  for (int i = 0; i < 3; ++i) {
-    states[i].t_ns = 1'500'000'000'123 + i * 50'000'000;
-    states[i].p_w_b = Vec3(i, -i, 0.5 * i);
-    states[i].q_w_b = expQuat(Vec3(0.1 * i, 0.0, 0.2));
-  }
+  std::vector<NavState> states(2);
+  states[0].t_ns = 1'600'000'007'950'000'000;  // as a double in seconds this is ...950000286
+  states[0].p_w_b = Vec3(1.0, -2.0, 0.5);
+  states[0].q_w_b = Quat(0.5, 0.5, -0.5, 0.5);
+  states[1].t_ns = 1'600'000'008'000'000'001;
   writeTum(tmp / "t.tum", states);
-  const StateTrajectory back = readTum(tmp / "t.tum");
-  ASSERT_EQ(back.states.size(), 3u);
-  EXPECT_FALSE(back.has_velocity);
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(back.states[i].t_ns, states[i].t_ns);
-    EXPECT_LT((back.states[i].p_w_b - states[i].p_w_b).norm(), 1e-9);
-    EXPECT_LT(back.states[i].q_w_b.angularDistance(states[i].q_w_b), 1e-9);
-  }
+  const std::string text = test::readText(tmp / "t.tum");
   // TUM as evo reads it: seconds with 9 decimals, then x y z qx qy qz qw.
-  EXPECT_NE(test::readText(tmp / "t.tum").find("\n1500.000000123 0.000000000 "), std::string::npos);
+  EXPECT_NE(text.find("\n1600000007.950000000 1.000000000 -2.000000000 0.500000000 0.500000000 "
+                      "-0.500000000 0.500000000 0.500000000\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\n1600000008.000000001 "), std::string::npos) << text;
+  const StateTrajectory back = readTum(tmp / "t.tum");
+  ASSERT_EQ(back.states.size(), 2u);
+  EXPECT_EQ(back.states[0].t_ns, states[0].t_ns);
+  EXPECT_EQ(back.states[1].t_ns, states[1].t_ns);
+  EXPECT_LT((back.states[0].p_w_b - states[0].p_w_b).norm(), 1e-9);
+  EXPECT_LT(back.states[0].q_w_b.angularDistance(states[0].q_w_b), 1e-9);
+  test::writeText(tmp / "bad.tum", "1.5x 0 0 0 0 0 0 1\n");
+  EXPECT_EQ(test::expectInputError([&] { readTum(tmp / "bad.tum"); }).field(), "column 1 (t)");
 }
 
 TEST(AslFiles, StateCsvWithPosesOnly) {
