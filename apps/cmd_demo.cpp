@@ -10,6 +10,8 @@
 #include "apps/commands.h"
 #include "apps/embedded_configs.h"
 #include "eval/compare.h"
+#include "io/atomic_file.h"
+#include "io/staged_directory.h"
 
 namespace hvio::app {
 namespace {
@@ -23,7 +25,7 @@ struct DemoOptions {
 
 std::string makeOutDir(const std::string& requested) {
   if (!requested.empty()) {
-    fs::create_directories(requested);
+    StagedDirectory::prepareInPlace(requested, "demo", "--out");
     return requested;
   }
   std::string pattern = (fs::temp_directory_path() / "hvio-demo-XXXXXX").string();
@@ -35,9 +37,7 @@ void writeEmbeddedConfigs(const fs::path& dir) {
   for (const auto& [name, text] : kEmbeddedConfigs) {
     const fs::path path = dir / name;
     fs::create_directories(path.parent_path());
-    std::ofstream out(path);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + path.string());
+    writeFileAtomically(path.string(), [text = text](std::ostream& out) { out << text; });
   }
 }
 

@@ -63,6 +63,17 @@ class TempDir {
   std::string path_;
 };
 
+// True if anything named "<name of path>.<suffix>" (a staging or set-aside folder of a
+// StagedDirectory) is left beside path.
+inline bool hasSiblingLeftovers(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string prefix = p.filename().string() + ".";
+  for (const auto& entry : std::filesystem::directory_iterator(p.parent_path())) {
+    if (entry.path().filename().string().rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
 inline void writeText(const std::string& path, const std::string& text) {
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   std::ofstream out(path, std::ios::binary);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 
 namespace hvio {
@@ -43,6 +44,9 @@ std::optional<int64_t> parseSecondsToNs(const std::string& text) {
   }
   if (i != text.size() || whole_digits + frac_digits == 0) return std::nullopt;
   for (int d = std::min(frac_digits, 9); d < 9; ++d) frac_ns *= 10;
+  // int64 ns end in year 2262: reject what does not fit instead of overflowing.
+  constexpr int64_t kMaxWholeSeconds = (INT64_MAX - kNsPerSecond) / kNsPerSecond;
+  if (whole > kMaxWholeSeconds) return std::nullopt;
   const int64_t ns = whole * kNsPerSecond + frac_ns + (round_up ? 1 : 0);
   return negative ? -ns : ns;
 }

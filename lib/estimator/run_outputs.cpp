@@ -10,8 +10,11 @@
 #include "io/asl_files.h"
 #include "io/atomic_file.h"
 #include "io/json.h"
+#include "io/staged_directory.h"
 
 namespace hvio::estimator {
+
+constexpr const char* kRunKind = "run";
 namespace fs = std::filesystem;
 
 namespace {
@@ -89,21 +92,7 @@ double realTimeFactor(const RunRecord& record, double wall_s) {
 }
 
 void checkRunDirectory(const std::string& out_dir) {
-  if (out_dir.empty()) throw InputError("--out", 0, "--out", "empty path");
-  const fs::path dir(out_dir);
-  if (!fs::exists(dir)) {
-    const fs::path parent = fs::absolute(dir).parent_path();
-    if (!fs::is_directory(parent)) {
-      throw InputError(out_dir, 0, "--out",
-                       "parent folder '" + parent.string() + "' does not exist");
-    }
-    return;
-  }
-  if (!fs::is_directory(dir)) throw InputError(out_dir, 0, "--out", "exists and is not a folder");
-  if (!fs::is_empty(dir) && !fs::exists(dir / "run.json")) {
-    throw InputError(out_dir, 0, "--out",
-                     "folder exists and is not a previous run (no run.json); not replacing it");
-  }
+  StagedDirectory::checkReplaceable(out_dir, kRunKind, "--out");
 }
 
 void writeFeaturesCsv(const std::string& path, const std::vector<FrameStatsRow>& rows) {
@@ -164,22 +153,13 @@ void writeRunJson(const std::string& path, const RunRecord& record, const RunInf
 
 void writeRunDirectory(const std::string& out_dir, const RunRecord& record, const RunInfo& info,
                        const Config& config) {
-  checkRunDirectory(out_dir);
-  const fs::path dir(out_dir);
-  const fs::path partial = dir.string() + ".partial";
-  fs::remove_all(partial);
-  fs::create_directories(partial);
-  try {
-    writeStateCsv((partial / "trajectory.csv").string(), record.trajectory);
-    writeTum((partial / "trajectory.tum").string(), record.trajectory);
-    writeFeaturesCsv((partial / "features.csv").string(), record.frame_stats);
-    writeRunJson((partial / "run.json").string(), record, info, config);
-    fs::remove_all(dir);
-    fs::rename(partial, dir);
-  } catch (...) {
-    fs::remove_all(partial);
-    throw;
-  }
+  StagedDirectory staged(out_dir, kRunKind, "--out");
+  const fs::path partial(staged.path());
+  writeStateCsv((partial / "trajectory.csv").string(), record.trajectory);
+  writeTum((partial / "trajectory.tum").string(), record.trajectory);
+  writeFeaturesCsv((partial / "features.csv").string(), record.frame_stats);
+  writeRunJson((partial / "run.json").string(), record, info, config);
+  staged.commit();
 }
 
 }  // namespace hvio::estimator

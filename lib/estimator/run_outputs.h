@@ -1,6 +1,6 @@
-// Writes RUN_DIR (DESIGN §6): trajectory.csv, trajectory.tum, features.csv and run.json. All
-// files go to "<RUN_DIR>.partial" first, which replaces RUN_DIR only when complete, so a failed
-// run never leaves a half-written or mixed RUN_DIR.
+// Writes RUN_DIR (DESIGN §6): trajectory.csv, trajectory.tum, features.csv and run.json,
+// through a StagedDirectory: a failed run never leaves a half-written or mixed RUN_DIR, and only
+// an empty folder or a previous run (marker .hvio-run) is ever replaced.
 #pragma once
 
 #include <string>
@@ -20,12 +20,12 @@ struct RunInfo {
   double wall_s = 0.0;      // processing time of the whole run
 };
 
-// Throws InputError if out_dir exists and is neither empty nor a previous run (holding
-// run.json): a run never deletes anything else.
 // Sensor time covered by the record divided by the processing time: > 1 is faster than real
 // time; 0 when wall_s is not positive.
 double realTimeFactor(const RunRecord& record, double wall_s);
 
+// Throws InputError if out_dir exists and is neither empty nor a previous run: a run never
+// deletes anything else.
 void checkRunDirectory(const std::string& out_dir);
 
 void writeFeaturesCsv(const std::string& path, const std::vector<FrameStatsRow>& rows);

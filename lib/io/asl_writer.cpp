@@ -14,15 +14,9 @@
 namespace hvio {
 namespace fs = std::filesystem;
 
-AslWriter::AslWriter(std::string dir, const Calibration& calibration)
-    : dir_(std::move(dir)), partial_(dir_ + ".partial"), has_rtk_(calibration.rtk.has_value()) {
-  if (fs::exists(dir_) && !(fs::is_directory(dir_) &&
-                            (fs::is_empty(dir_) || fs::is_directory(fs::path(dir_) / "mav0")))) {
-    throw InputError(dir_, 0, "",
-                     "output exists and is not an ASL dataset; refusing to replace it");
-  }
-  fs::remove_all(partial_);
-  const fs::path mav0 = fs::path(partial_) / "mav0";
+AslWriter::AslWriter(const std::string& dir, const Calibration& calibration)
+    : staged_(dir, "dataset", "--out"), dir_(dir), has_rtk_(calibration.rtk.has_value()) {
+  const fs::path mav0 = fs::path(staged_.path()) / "mav0";
   for (const char* cam : {"cam0", "cam1"}) fs::create_directories(mav0 / cam / "data");
   fs::create_directories(mav0 / "imu0");
   fs::create_directories(mav0 / "state_groundtruth_estimate0");
@@ -35,28 +29,21 @@ AslWriter::AslWriter(std::string dir, const Calibration& calibration)
   }
 }
 
-AslWriter::~AslWriter() {
-  if (!finished_) {
-    std::error_code ignored;
-    fs::remove_all(partial_, ignored);
-  }
-}
-
 void AslWriter::addStereoFrame(const StereoFrame& frame) {
   if (!frame_t_ns_.empty() && frame.t_ns <= frame_t_ns_.back()) {
     throw std::invalid_argument("stereo frames must be added in increasing time");
   }
   const std::string name = std::to_string(frame.t_ns) + ".png";
-  const fs::path mav0 = fs::path(partial_) / "mav0";
+  const fs::path mav0 = fs::path(staged_.path()) / "mav0";
   if (!cv::imwrite((mav0 / "cam0" / "data" / name).string(), frame.left) ||
       !cv::imwrite((mav0 / "cam1" / "data" / name).string(), frame.right)) {
-    throw std::runtime_error("cannot write image " + name + " under " + partial_);
+    throw std::runtime_error("cannot write image " + name + " under " + staged_.path());
   }
   frame_t_ns_.push_back(frame.t_ns);
 }
 
 void AslWriter::finish() {
-  const fs::path mav0 = fs::path(partial_) / "mav0";
+  const fs::path mav0 = fs::path(staged_.path()) / "mav0";
   for (const char* cam : {"cam0", "cam1"}) {
     writeFileAtomically((mav0 / cam / "data.csv").string(), [&](std::ostream& out) {
       out << "#timestamp [ns],filename\n";
@@ -66,9 +53,7 @@ void AslWriter::finish() {
   writeImuCsv((mav0 / "imu0" / "data.csv").string(), imu_);
   writeStateCsv((mav0 / "state_groundtruth_estimate0" / "data.csv").string(), ground_truth_);
   if (has_rtk_) writeRtkCsv((mav0 / "rtk0" / "data.csv").string(), rtk_);
-  fs::remove_all(dir_);
-  fs::rename(partial_, dir_);
-  finished_ = true;
+  staged_.commit();
   spdlog::info("wrote {} ({} stereo frames, {} IMU samples, {} RTK samples)", dir_,
                frame_t_ns_.size(), imu_.size(), rtk_.size());
 }

@@ -1,5 +1,5 @@
-// Writes an ASL folder (DESIGN §4). Everything goes to "<dir>.partial" and is renamed to <dir>
-// by finish(), so a crash or an error never leaves a half-written dataset under <dir>.
+// Writes an ASL folder (DESIGN §4) through a StagedDirectory: nothing appears under <dir> until
+// finish(), and only an empty folder or a dataset hvio wrote (marker .hvio-dataset) is replaced.
 #pragma once
 
 #include <string>
@@ -7,15 +7,14 @@
 
 #include "core/calibration.h"
 #include "core/measurements.h"
+#include "io/staged_directory.h"
 
 namespace hvio {
 
 class AslWriter {
  public:
-  // Throws InputError if dir exists and is not an ASL folder (an existing one is replaced at
-  // finish()).
-  AslWriter(std::string dir, const Calibration& calibration);
-  ~AslWriter();
+  // Throws InputError if dir exists and may not be replaced.
+  AslWriter(const std::string& dir, const Calibration& calibration);
   AslWriter(const AslWriter&) = delete;
   AslWriter& operator=(const AslWriter&) = delete;
 
@@ -29,10 +28,9 @@ class AslWriter {
   void finish();
 
  private:
+  StagedDirectory staged_;
   std::string dir_;
-  std::string partial_;
   bool has_rtk_ = false;
-  bool finished_ = false;
   std::vector<int64_t> frame_t_ns_;
   std::vector<ImuSample> imu_;
   std::vector<RtkSample> rtk_;

@@ -15,9 +15,14 @@ TEST(Time, ParsesDecimalSecondsExactly) {
 }
 
 TEST(Time, RejectsWhatIsNotANumber) {
-  for (const char* bad : {"", ".", "1.2.3", "abc", "1x", "nan", "1e999", "12345678901.0"}) {
+  for (const char* bad :
+       {"", ".", "1.2.3", "abc", "1x", "nan", "1e999", "12345678901.0", "9999999999.0"}) {
     EXPECT_FALSE(parseSecondsToNs(bad).has_value()) << bad;
   }
+}
+
+TEST(Time, LargestRepresentableTime) {
+  EXPECT_EQ(parseSecondsToNs("9223372035.5"), 9'223'372'035'500'000'000);
 }
 
 TEST(Time, SecondsAndNanoseconds) {

@@ -44,7 +44,7 @@ TEST_F(RunTest, WritesEveryOutput) {
   EXPECT_GT(summary.real_time_factor, 0.0);
 
   const std::string run = tmp_ / "run";
-  EXPECT_FALSE(fs::exists(run + ".partial"));
+  EXPECT_FALSE(test::hasSiblingLeftovers(run));
   const StateTrajectory csv = readStateCsv(run + "/trajectory.csv");
   const StateTrajectory tum = readTum(run + "/trajectory.tum");
   ASSERT_EQ(csv.states.size(), static_cast<size_t>(info_.frames));
@@ -120,7 +120,7 @@ TEST_F(RunTest, FramesBetweenImuSamplesGetInterpolatedStates) {
 TEST_F(RunTest, BadInputThrowsInputErrorAndWritesNothing) {
   const auto expectNoOutput = [&] {
     EXPECT_FALSE(fs::exists(tmp_ / "run"));
-    EXPECT_FALSE(fs::exists(tmp_ / "run.partial"));
+    EXPECT_FALSE(test::hasSiblingLeftovers(tmp_ / "run"));
   };
   RunOptions missing = options("run");
   missing.dataset_dir = tmp_ / "no_such_dataset";

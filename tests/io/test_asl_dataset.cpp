@@ -181,7 +181,7 @@ TEST_F(AslDatasetTest, WriterRefusesToReplaceSomethingElse) {
 TEST_F(AslDatasetTest, UnfinishedWriterLeavesNothing) {
   { AslWriter writer(tmp / "partial", data.calibration); }
   EXPECT_FALSE(std::filesystem::exists(tmp / "partial"));
-  EXPECT_FALSE(std::filesystem::exists(tmp / "partial.partial"));
+  EXPECT_FALSE(test::hasSiblingLeftovers(tmp / "partial"));
 }
 
 TEST(AslFiles, TumTimestampsAreExactSeconds) {

@@ -118,7 +118,7 @@ TEST(Simulate, WritesAnAslDatasetWithAlignedTimestampsAndTruth) {
   });
   EXPECT_EQ(last_done, 21u);  // 1 s at 20 Hz, both ends included
   EXPECT_EQ(last_total, 21u);
-  EXPECT_FALSE(fs::exists(dir / "ds.partial"));
+  EXPECT_FALSE(test::hasSiblingLeftovers(dir / "ds"));
 
   const std::string mav0 = dir / "ds/mav0";
   const auto gt = readStateCsv(mav0 + "/state_groundtruth_estimate0/data.csv");

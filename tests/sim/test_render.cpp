@@ -160,7 +160,7 @@ TEST(Simulate, SameSeedWritesIdenticalFilesAndAnotherSeedDoesNot) {
   simulateShort(dir / "b", {"seed=5", "duration_s=3.3"});
   simulateShort(dir / "c", {"seed=6", "duration_s=3.3"});
   const auto a = readTree(dir / "a"), b = readTree(dir / "b"), c = readTree(dir / "c");
-  EXPECT_EQ(a.size(), 2u * 67u + 9u);  // 67 frames per camera, 5 csv, 4 sensor.yaml
+  EXPECT_EQ(a.size(), 2u * 67u + 10u);  // 67 frames per camera, 5 csv, 4 sensor.yaml, marker
   EXPECT_TRUE(a == b);
   const std::string last = "mav0/cam0/data/" + std::to_string(1600000003300000000ll) + ".png";
   ASSERT_TRUE(a.count(last) && c.count(last));
