@@ -52,8 +52,9 @@ Quat unitQuat(const CsvRow& row, double w, double x, double y, double z, const s
 
 RawRow parseRow(const CsvRow& row, TrajectoryFormat format, size_t* width) {
   if (*width == 0) {
-    const bool ok =
-        format == TrajectoryFormat::kTum ? row.size() == 8 : (row.size() == 8 || row.size() >= 11);
+    const bool ok = format == TrajectoryFormat::kTum
+                        ? row.size() == 8
+                        : (row.size() == 8 || row.size() == 11 || row.size() == 17);
     if (!ok) {
       throw InputError(
           row.file(), row.line(), "",

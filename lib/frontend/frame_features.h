@@ -19,8 +19,10 @@ struct FeatureObservation {
   int age = 1;                // frames tracked so far, 1 for a new feature
   Vec2 uv_px = Vec2::Zero();  // left image
   Vec2 xy = Vec2::Zero();     // undistorted normalized coordinates in cam0
-  // Per-feature image velocity from the previous frame (zero for a new feature), in pixels and
-  // in normalized coordinates per second (paper eq. 18-20).
+  // Measured image velocity from the previous frame (zero for a new feature), in pixels and in
+  // normalized coordinates per second, as VINS-Fusion's tracker reports it. The dynamic pixel
+  // deviation (paper eq. 18-20) compares the tracked position with the one predicted from the
+  // estimated camera motion (eq. 18-19), which the back end computes from the state.
   Vec2 velocity_px_per_s = Vec2::Zero();
   Vec2 velocity_xy_per_s = Vec2::Zero();
   std::optional<RightObservation> right;

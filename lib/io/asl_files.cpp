@@ -1,5 +1,6 @@
 #include "io/asl_files.h"
 
+#include <cmath>
 #include <iomanip>
 
 #include "core/error.h"
@@ -8,6 +9,9 @@
 
 namespace hvio {
 namespace {
+
+// Files print quaternions with 6-9 decimals; anything further from unit norm is not a rotation.
+constexpr double kUnitQuaternionTolerance = 0.01;
 
 const std::vector<std::string> kStateColumns = {
     "timestamp", "p_x", "p_y",   "p_z",   "q_w",   "q_x",   "q_y",   "q_z",  "v_x",
@@ -21,7 +25,7 @@ Vec3 vec3At(const CsvRow& row, size_t col, const std::vector<std::string>& names
 Quat quatFromWxyz(const CsvRow& row, size_t col, const std::vector<std::string>& names) {
   Quat q(row.number(col, names[col]), row.number(col + 1, names[col + 1]),
          row.number(col + 2, names[col + 2]), row.number(col + 3, names[col + 3]));
-  if (q.norm() < 0.5 || q.norm() > 1.5) {
+  if (std::abs(q.norm() - 1.0) > kUnitQuaternionTolerance) {
     throw InputError(row.file(), row.line(), names[col], "quaternion is not unit length");
   }
   return q.normalized();
@@ -42,7 +46,7 @@ StateTrajectory readStateCsv(const std::string& path) {
   size_t width = 0;
   forEachTimedRow(path, [&](const CsvRow& row, int64_t t_ns) {
     if (width == 0) {
-      if (row.size() != 8 && row.size() < 11) {
+      if (row.size() != 8 && row.size() != 11 && row.size() != 17) {
         throw InputError(path, row.line(), "",
                          "expected 8 (t, p, q), 11 (+ v) or 17 (+ biases) columns, found " +
                              std::to_string(row.size()));
@@ -101,7 +105,7 @@ StateTrajectory readTum(const std::string& path) {
     s.p_w_b = vec3At(row, 1, kTumColumns);
     const Quat q(row.number(7, "qw"), row.number(4, "qx"), row.number(5, "qy"),
                  row.number(6, "qz"));
-    if (q.norm() < 0.5 || q.norm() > 1.5) {
+    if (std::abs(q.norm() - 1.0) > kUnitQuaternionTolerance) {
       throw InputError(path, row.line(), "qx", "quaternion is not unit length");
     }
     s.q_w_b = q.normalized();

@@ -10,8 +10,14 @@
 namespace hvio {
 namespace fs = std::filesystem;
 
+// Where a key's value came from: a file and its line, or "--set key=value" with line 0.
+struct KeyOrigin {
+  std::string source;
+  int line = 0;
+};
+
 struct Config::State {
-  std::map<std::string, std::string> origin;  // dotted key -> file (or "--set") that set it
+  std::map<std::string, KeyOrigin> origin;  // dotted key -> what set it last
   std::set<std::string> used;
 };
 
@@ -25,13 +31,14 @@ std::string joinKey(const std::string& prefix, const std::string& key) {
 
 // Records `source` as the origin of every leaf below node.
 void recordOrigins(const YAML::Node& node, const std::string& prefix, const std::string& source,
-                   std::map<std::string, std::string>* origin) {
+                   std::map<std::string, KeyOrigin>* origin) {
   if (node.IsMap()) {
     for (const auto& kv : node) {
       recordOrigins(kv.second, joinKey(prefix, kv.first.as<std::string>()), source, origin);
     }
   } else {
-    (*origin)[prefix] = source;
+    const bool from_file = source.rfind("--set", 0) != 0;
+    (*origin)[prefix] = {source, from_file ? yamlLine(node) : 0};
   }
 }
 
@@ -50,7 +57,7 @@ YAML::Node merge(const YAML::Node& base, const YAML::Node& overlay) {
 }
 
 YAML::Node loadLayered(const std::string& path, int depth,
-                       std::map<std::string, std::string>* origin) {
+                       std::map<std::string, KeyOrigin>* origin) {
   if (depth > kMaxBaseDepth) throw InputError(path, 0, "base", "too many nested base files");
   YAML::Node node = loadYamlFile(path);
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
@@ -70,7 +77,7 @@ YAML::Node loadLayered(const std::string& path, int depth,
 }
 
 void applyOverride(const std::string& assignment, YAML::Node* tree,
-                   std::map<std::string, std::string>* origin) {
+                   std::map<std::string, KeyOrigin>* origin) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw InputError("--set", 0, assignment, "expected key=value");
@@ -164,7 +171,8 @@ void Config::checkAllKeysUsed() const {
   const auto it = state_->origin.find(key);
   std::string others;
   for (size_t i = 1; i < unused.size(); ++i) others += (i > 1 ? ", " : "") + unused[i];
-  throw InputError(it == state_->origin.end() ? "config" : it->second, 0, key,
+  const KeyOrigin where = it == state_->origin.end() ? KeyOrigin{"config", 0} : it->second;
+  throw InputError(where.source, where.line, key,
                    "unknown key" + (others.empty() ? "" : " (also unknown: " + others + ")"));
 }
 
@@ -191,10 +199,9 @@ std::string ConfigSection::keyPath(const std::string& key) const { return joinKe
 InputError ConfigSection::error(const std::string& key, const std::string& what) const {
   const std::string full = keyPath(key);
   const auto it = state_->origin.find(full);
-  const std::string file = it == state_->origin.end() ? "config" : it->second;
+  if (it != state_->origin.end()) return InputError(it->second.source, it->second.line, full, what);
   const YAML::Node node = lookup(key);
-  const bool from_file = file.rfind("--set", 0) != 0;
-  return InputError(file, node && from_file ? yamlLine(node) : 0, full, what);
+  return InputError("config", node ? yamlLine(node) : 0, full, what);
 }
 
 YAML::Node ConfigSection::lookup(const std::string& key) const {

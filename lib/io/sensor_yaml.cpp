@@ -1,5 +1,6 @@
 #include "io/sensor_yaml.h"
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -22,6 +23,9 @@ SE3 readTbs(const YAML::Node& root, const std::string& file) {
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) T(r, c) = data[4 * r + c];
   }
+  if ((T.row(3) - Eigen::RowVector4d(0.0, 0.0, 0.0, 1.0)).norm() > 1e-9) {
+    throw InputError(file, yamlLine(t_bs), "T_BS.data", "last row must be [0, 0, 0, 1]");
+  }
   const Mat3 R = T.topLeftCorner<3, 3>();
   if ((R.transpose() * R - Mat3::Identity()).norm() > 1e-3 || R.determinant() < 0.0) {
     throw InputError(file, yamlLine(t_bs), "T_BS.data", "rotation block is not a rotation");
@@ -30,10 +34,20 @@ SE3 readTbs(const YAML::Node& root, const std::string& file) {
              Vec3(T.topRightCorner<3, 1>()));
 }
 
-double optionalDouble(const YAML::Node& root, const std::string& key, const std::string& file,
-                      double fallback) {
+double positive(const YAML::Node& node, const std::string& key, const std::string& file) {
+  const double v = yamlDouble(node, key, file);
+  if (!(v > 0.0)) throw InputError(file, yamlLine(node), key, "must be positive");
+  return v;
+}
+
+double optionalPositive(const YAML::Node& root, const std::string& key, const std::string& file,
+                        double fallback) {
   const YAML::Node node = root[key];
-  return node ? yamlDouble(node, key, file) : fallback;
+  return node ? positive(node, key, file) : fallback;
+}
+
+double requiredPositive(const YAML::Node& root, const std::string& key, const std::string& file) {
+  return positive(requireKey(root, key, file), key, file);
 }
 
 void writeTbs(std::ostream& out, const SE3& T) {
@@ -65,8 +79,15 @@ CameraCalibration readCameraSensorYaml(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   CameraCalibration calib;
   calib.T_b_c = readTbs(root, path);
-  calib.rate_hz = optionalDouble(root, "rate_hz", path, calib.rate_hz);
-  const auto resolution = yamlDoubles(requireKey(root, "resolution", path), "resolution", path, 2);
+  calib.rate_hz = optionalPositive(root, "rate_hz", path, calib.rate_hz);
+  const YAML::Node resolution_node = requireKey(root, "resolution", path);
+  const auto resolution = yamlDoubles(resolution_node, "resolution", path, 2);
+  for (const double pixels : resolution) {
+    if (pixels < 1.0 || pixels != std::floor(pixels)) {
+      throw InputError(path, yamlLine(resolution_node), "resolution",
+                       "must be two positive whole numbers of pixels");
+    }
+  }
   const auto intrinsics = yamlDoubles(requireKey(root, "intrinsics", path), "intrinsics", path, 4);
   const YAML::Node model_node = root["camera_model"];
   if (model_node && yamlString(model_node, "camera_model", path) != "pinhole") {
@@ -101,15 +122,12 @@ ImuCalibration readImuSensorYaml(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   ImuCalibration calib;
   calib.T_b_s = readTbs(root, path);
-  calib.rate_hz = optionalDouble(root, "rate_hz", path, calib.rate_hz);
-  calib.gyro_noise_density = yamlDouble(requireKey(root, "gyroscope_noise_density", path),
-                                        "gyroscope_noise_density", path);
-  calib.gyro_random_walk =
-      yamlDouble(requireKey(root, "gyroscope_random_walk", path), "gyroscope_random_walk", path);
-  calib.accel_noise_density = yamlDouble(requireKey(root, "accelerometer_noise_density", path),
-                                         "accelerometer_noise_density", path);
-  calib.accel_random_walk = yamlDouble(requireKey(root, "accelerometer_random_walk", path),
-                                       "accelerometer_random_walk", path);
+  calib.rate_hz = optionalPositive(root, "rate_hz", path, calib.rate_hz);
+  // Zero densities would make the pre-integration covariance singular.
+  calib.gyro_noise_density = requiredPositive(root, "gyroscope_noise_density", path);
+  calib.gyro_random_walk = requiredPositive(root, "gyroscope_random_walk", path);
+  calib.accel_noise_density = requiredPositive(root, "accelerometer_noise_density", path);
+  calib.accel_random_walk = requiredPositive(root, "accelerometer_random_walk", path);
   return calib;
 }
 
@@ -117,7 +135,7 @@ RtkCalibration readRtkSensorYaml(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   RtkCalibration calib;
   calib.p_b_antenna = readTbs(root, path).translation();
-  calib.rate_hz = optionalDouble(root, "rate_hz", path, calib.rate_hz);
+  calib.rate_hz = optionalPositive(root, "rate_hz", path, calib.rate_hz);
   return calib;
 }
 

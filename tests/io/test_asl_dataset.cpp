@@ -234,6 +234,10 @@ TEST(AslFiles, BadRowsNameFileLineAndColumn) {
   }
   test::writeText(tmp / "q.csv", "10,1,2,3,0,0,0,0\n");
   EXPECT_THROW(readStateCsv(tmp / "q.csv"), InputError);
+  test::writeText(tmp / "q.csv", "10,1,2,3,0.9,0,0,0\n");  // norm 0.9: not a rotation
+  EXPECT_THROW(readStateCsv(tmp / "q.csv"), InputError);
+  test::writeText(tmp / "w.csv", "10,1,2,3,1,0,0,0,0,0,0,0\n");  // 12 columns: neither 11 nor 17
+  EXPECT_THROW(readStateCsv(tmp / "w.csv"), InputError);
 }
 
 }  // namespace

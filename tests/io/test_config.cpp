@@ -73,7 +73,20 @@ TEST(Config, UnknownKeyIsNamedWithItsFile) {
     const InputError e = test::expectInputError([&] { cfg.checkAllKeysUsed(); });
     EXPECT_EQ(e.field(), "a.fixd_px");
     EXPECT_EQ(e.file(), tmp / "c.yaml");
+    EXPECT_EQ(e.line(), 3);
   }
+}
+
+TEST(Config, UnknownKeyInABaseFileNamesThatFileAndLine) {
+  test::TempDir tmp;
+  test::writeText(tmp / "base.yaml", "a:\n  fixed_px: 2.0\n\n  budgt: 4\n");
+  test::writeText(tmp / "child.yaml", "base: base.yaml\na:\n  budget: 20\n");
+  const Config cfg = Config::fromFile(tmp / "child.yaml");
+  Params::load(cfg.section("a"));
+  const InputError e = test::expectInputError([&] { cfg.checkAllKeysUsed(); });
+  EXPECT_EQ(e.file(), tmp / "base.yaml");
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(e.field(), "a.budgt");
 }
 
 TEST(Config, UnknownOverrideIsNamed) {

@@ -110,6 +110,31 @@ TEST(SensorYaml, BadValuesNameFieldAndLine) {
   EXPECT_THROW(readCameraSensorYaml(tmp / "absent.yaml"), InputError);
 }
 
+TEST(SensorYaml, RejectsPhysicallyImpossibleValues) {
+  test::TempDir tmp;
+  const auto expectField = [&](const std::string& text, const char* field, const char* kind) {
+    test::writeText(tmp / "sensor.yaml", text);
+    const InputError e = test::expectInputError([&] {
+      if (std::string(kind) == "imu") {
+        readImuSensorYaml(tmp / "sensor.yaml");
+      } else {
+        readCameraSensorYaml(tmp / "sensor.yaml");
+      }
+    });
+    EXPECT_EQ(e.field(), field) << text;
+  };
+  const auto replaced = [](std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  expectField(replaced(kEurocImu, "1.6968e-04", "0.0"), "gyroscope_noise_density", "imu");
+  expectField(replaced(kEurocImu, "3.0000e-3 ", "-3.0e-3 "), "accelerometer_random_walk", "imu");
+  expectField(replaced(kEurocImu, "rate_hz: 200", "rate_hz: 0"), "rate_hz", "imu");
+  expectField(replaced(kEurocCam0, "[752, 480]", "[752.5, 480]"), "resolution", "camera");
+  expectField(replaced(kEurocCam0, "0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 1.0, 1.0]"), "T_BS.data",
+              "camera");
+}
+
 TEST(SensorYaml, WriteReadRoundTrip) {
   test::TempDir tmp;
   CameraCalibration cam;
