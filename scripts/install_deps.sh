@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config clang-format
   libopencv-dev libeigen3-dev libceres-dev libcli11-dev libyaml-cpp-dev libspdlog-dev
   libgeographiclib-dev libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
