@@ -23,10 +23,12 @@ namespace {
 struct Reference {
   std::string position_source;  // file the positions come from
   std::vector<int64_t> t_ns;
-  std::vector<Vec3> p_E_point;  // RTK antenna, or the body itself
+  std::vector<Vec3> p_E_point;    // RTK antenna, or the body itself
+  std::vector<Vec3> std_E_point;  // RTK standard deviation per axis; empty without RTK
   Vec3 p_b_point = Vec3::Zero();
   std::optional<Trajectory> states;  // attitude (+ velocity) reference in E
   std::string states_source;
+  std::string states_kind;  // distance_source when the distance runs along `states`
   std::optional<RtkTrack> rtk;
   std::optional<Vec3> groundtruth_offset_m;  // translation ground-truth world -> E
   std::optional<double> groundtruth_offset_residual_m;
@@ -48,6 +50,8 @@ struct Pair {
   Quat q_w_b;
   std::optional<Vec3> v_w_b;
   Vec3 p_E_point;
+  double sigma_point_m = 0.0;        // norm of the RTK standard deviation, 0 without RTK
+  std::optional<Vec3> p_E_b_states;  // the attitude reference's own (ground-truth) position
   std::optional<Quat> q_E_b_ref;
   std::optional<Vec3> v_E_ref;
 };
@@ -104,6 +108,7 @@ void attachGroundTruth(Reference* ref, Trajectory gt, const std::string& gt_path
   }
   ref->states = std::move(gt);
   ref->states_source = gt_path;
+  ref->states_kind = "groundtruth";
 }
 
 Inputs loadDatasetInputs(const EvalOptions& options) {
@@ -124,6 +129,7 @@ Inputs loadDatasetInputs(const EvalOptions& options) {
     ref.position_source = rtk_csv;
     ref.t_ns = ref.rtk->t_ns;
     ref.p_E_point = ref.rtk->p_enu_antenna;
+    ref.std_E_point = ref.rtk->std_enu_m;
     ref.p_b_point = readRtkSensorYaml(layout.rtk() + "/sensor.yaml").p_b_antenna;
   }
   if (has_gt) {
@@ -166,6 +172,7 @@ Inputs loadFileInputs(const EvalOptions& options) {
   ref.p_E_point = gt.p_w_b;
   ref.states = std::move(gt);
   ref.states_source = options.reference_file;
+  ref.states_kind = "reference_file";
   in.estimate = readTrajectoryFile(options.estimate_file);
   in.default_out_dir = (fs::path(options.estimate_file).parent_path() / "eval").string();
   return in;
@@ -186,8 +193,10 @@ Association associate(const Reference& ref, const Trajectory& est, int64_t max_g
     p.q_w_b = est.q_w_b[k];
     if (est.hasVelocity()) p.v_w_b = est.v_w_b[k];
     p.p_E_point = interpolate(ref.p_E_point, b);
+    if (!ref.std_E_point.empty()) p.sigma_point_m = interpolate(ref.std_E_point, b).norm();
     Bracket s;
     if (ref.states && findBracket(ref.states->t_ns, p.t_ns, max_gap_ns, &s) == Lookup::kFound) {
+      p.p_E_b_states = interpolate(ref.states->p_w_b, s);
       p.q_E_b_ref = interpolate(ref.states->q_w_b, s);
       if (ref.states->hasVelocity()) p.v_E_ref = interpolate(ref.states->v_w_b, s);
     }
@@ -359,18 +368,52 @@ WindowMetrics windowMetrics(const std::vector<ErrorRow>& rows, int64_t t_start_n
   return m;
 }
 
-LongTermMetrics longTermMetrics(const std::vector<ErrorRow>& rows, int64_t t_start_ns,
+struct DistanceTrack {
+  std::string source;
+  std::vector<double> along_m;  // one per pair
+};
+
+// The reference positions are RTK (noisy at 10 Hz: at rest its polyline grows without bound)
+// wherever there is RTK, so distance runs along the ground truth when it covers every pair and
+// along the RTK track with its noise kept out otherwise.
+DistanceTrack distanceTrack(const Reference& ref, const std::vector<const Pair*>& pairs,
+                            const std::vector<Vec3>& p_ref, const EvalParams& params) {
+  DistanceTrack track;
+  std::vector<Vec3> truth;
+  for (const Pair* p : pairs) {
+    if (p->p_E_b_states) truth.push_back(*p->p_E_b_states);
+  }
+  if (truth.size() == pairs.size()) {
+    track.source = ref.states_kind;
+    track.along_m = distanceAlong(truth);
+    return track;
+  }
+  if (ref.states) {
+    spdlog::info("{} does not cover every estimate row: distance along the RTK track",
+                 ref.states_source);
+  }
+  std::vector<double> sigma_m;
+  for (const Pair* p : pairs) sigma_m.push_back(std::max(p->sigma_point_m, params.rtk_min_sigma_m));
+  track.source = "rtk_noise_suppressed";
+  track.along_m = distanceAlongNoisy(p_ref, sigma_m, params.distance_noise_k);
+  return track;
+}
+
+LongTermMetrics longTermMetrics(const std::vector<ErrorRow>& rows, const Association& a,
+                                const Reference& reference, int64_t t_start_ns,
                                 const EvalParams& params, const std::string& window_source) {
   std::vector<Vec3> errors;
-  std::vector<Vec3> p_ref;
   PoseSeries ref;
   PoseSeries est;
+  std::vector<const Pair*> pairs;
   bool has_ref_attitude = true;
   const ErrorRow* first = nullptr;
   const ErrorRow* last = nullptr;
-  for (const ErrorRow& r : rows) {
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const ErrorRow& r = rows[k];
     if (r.t_ns < t_start_ns) continue;
     if (!first) first = &r;
+    pairs.push_back(&a.pairs[k]);
     last = &r;
     errors.push_back(r.e_p);
     ref.p.push_back(r.p_ref);
@@ -387,7 +430,9 @@ LongTermMetrics longTermMetrics(const std::vector<ErrorRow>& rows, int64_t t_sta
   m.t_start_s = first->t_s;
   m.t_end_s = last->t_s;
   m.duration_s = nsToSeconds(last->t_ns - first->t_ns);
-  m.distance_m = pathLength(ref.p);
+  const DistanceTrack track = distanceTrack(reference, pairs, ref.p, params);
+  m.distance_source = track.source;
+  m.distance_m = track.along_m.back();
   m.ate_m = rmse(errors);
   m.max_abs_error_m = maxAbs(errors);
   m.final_drift_m = errors.back().norm();
@@ -395,7 +440,7 @@ LongTermMetrics longTermMetrics(const std::vector<ErrorRow>& rows, int64_t t_sta
   if (m.distance_m > 0.01) m.drift_percent = 100.0 * m.final_drift_m / m.distance_m;
   const std::vector<double> segments =
       params.rpe_segments_m.empty() ? defaultRpeSegments(m.distance_m) : params.rpe_segments_m;
-  m.rpe = relativePoseError(ref, est, has_ref_attitude, segments);
+  m.rpe = relativePoseError(ref, est, track.along_m, has_ref_attitude, segments);
   return m;
 }
 
@@ -518,8 +563,8 @@ EvalResult evaluateRun(const EvalOptions& options) {
   m.frame = options.frame;
   m.align = options.align;
   if (window) m.init_window = windowMetrics(rows, window->first, window->second, t0_ns);
-  m.long_term =
-      longTermMetrics(rows, window ? window->first : t0_ns, options.params, window_source);
+  m.long_term = longTermMetrics(rows, a, in.reference, window ? window->first : t0_ns,
+                                options.params, window_source);
   addRunInfo(&m, in.run, t0_ns);
 
   result.out_dir = options.out_dir.empty() ? in.default_out_dir : options.out_dir;

@@ -47,6 +47,14 @@ struct EvalParams {
   // more, while ground-truth attitude is exact.
   double posyaw_min_spread_m = 0.3;
   std::vector<double> rpe_segments_m;  // empty: 10..50 % of the distance (rpg)
+  // Without ground truth the distance runs along the RTK track with its noise kept out
+  // (distanceAlongNoisy): a point counts once it is k sigma from the current group, sigma the
+  // norm of the rtk0 std columns. For Gaussian noise of 1, 1, 2 cm, |noise| > 3 |sigma| has a
+  // probability below 1e-4 per row, so a rig at rest shows no distance.
+  double distance_noise_k = 3.0;
+  // std columns below this (0 when the receiver gives none) are taken as it: RTK-fixed
+  // positions are good to ~1 cm at best.
+  double rtk_min_sigma_m = 0.01;
 };
 
 struct EvalOptions {
@@ -79,6 +87,9 @@ struct LongTermMetrics {
   double t_end_s = 0.0;
   double duration_s = 0.0;
   double distance_m = 0.0;
+  // What distance_m and the RPE segments run along: "groundtruth" (state_groundtruth_estimate0
+  // at the estimate times), "reference_file" (plain files) or "rtk_noise_suppressed".
+  std::string distance_source;
   AxisRmse ate_m;
   Vec3 max_abs_error_m = Vec3::Zero();
   double final_drift_m = 0.0;

@@ -46,6 +46,7 @@ RtkTrack rtkTrack(const std::vector<RtkSample>& samples, const std::string& path
     }
     track.t_ns.push_back(s.t_ns);
     track.p_enu_antenna.push_back(local->toEnu(s.latitude_deg, s.longitude_deg, s.altitude_m));
+    track.std_enu_m.push_back(s.std_enu_m);
   }
   if (track.t_ns.empty()) {
     throw InputError(path, 0, "column 5 (fix)",

@@ -33,6 +33,7 @@ class LocalEnu {
 struct RtkTrack {
   std::vector<int64_t> t_ns;
   std::vector<Vec3> p_enu_antenna;
+  std::vector<Vec3> std_enu_m;  // the std columns: standard deviation east, north, up
   double origin_latitude_deg = 0.0;
   double origin_longitude_deg = 0.0;
   double origin_altitude_m = 0.0;

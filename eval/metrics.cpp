@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include "core/lie.h"
@@ -38,10 +39,41 @@ Vec3 maxAbs(const std::vector<Vec3>& errors) {
   return m;
 }
 
-double pathLength(const std::vector<Vec3>& points) {
-  double length = 0.0;
-  for (size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
-  return length;
+std::vector<double> distanceAlong(const std::vector<Vec3>& points) {
+  std::vector<double> along(points.size(), 0.0);
+  for (size_t i = 1; i < points.size(); ++i) {
+    along[i] = along[i - 1] + (points[i] - points[i - 1]).norm();
+  }
+  return along;
+}
+
+std::vector<double> distanceAlongNoisy(const std::vector<Vec3>& points,
+                                       const std::vector<double>& sigma_m, double k) {
+  const size_t n = points.size();
+  std::vector<double> along(n, 0.0);
+  if (n == 0) return along;
+  double distance = 0.0;
+  std::optional<Vec3> previous_mean;
+  size_t start = 0;
+  Vec3 sum = Vec3::Zero();
+  const auto close_group = [&](size_t end) {
+    const Vec3 mean = sum / static_cast<double>(end - start);
+    if (previous_mean) distance += (mean - *previous_mean).norm();
+    previous_mean = mean;
+    std::fill(along.begin() + static_cast<std::ptrdiff_t>(start),
+              along.begin() + static_cast<std::ptrdiff_t>(end), distance);
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const auto m = static_cast<double>(i - start);
+    if (i > start && (points[i] - sum / m).norm() > k * sigma_m[i] * std::sqrt(1.0 + 1.0 / m)) {
+      close_group(i);
+      start = i;
+      sum = Vec3::Zero();
+    }
+    sum += points[i];
+  }
+  close_group(n);
+  return along;
 }
 
 Vec3 eulerNedDeg(const Mat3& R_n_b) {
@@ -57,11 +89,9 @@ Vec3 eulerErrorDeg(const Mat3& R_n_b_est, const Mat3& R_n_b_ref) {
 }
 
 std::vector<RpeSegment> relativePoseError(const PoseSeries& ref, const PoseSeries& est,
-                                          bool has_ref_attitude,
+                                          const std::vector<double>& along_m, bool has_ref_attitude,
                                           const std::vector<double>& segments_m) {
   const size_t n = ref.p.size();
-  std::vector<double> along(n, 0.0);  // distance travelled along the reference
-  for (size_t i = 1; i < n; ++i) along[i] = along[i - 1] + (ref.p[i] - ref.p[i - 1]).norm();
 
   std::vector<RpeSegment> results;
   for (const double segment : segments_m) {
@@ -71,7 +101,7 @@ std::vector<RpeSegment> relativePoseError(const PoseSeries& ref, const PoseSerie
     size_t j = 0;
     for (size_t i = 0; i < n; ++i) {
       j = std::max(j, i);
-      while (j < n && along[j] - along[i] < segment) ++j;
+      while (j < n && along_m[j] - along_m[i] < segment) ++j;
       if (j == n) break;
       const Mat3 R_ref_ij = ref.R[i].transpose() * ref.R[j];
       const Vec3 t_ref_ij = ref.R[i].transpose() * (ref.p[j] - ref.p[i]);

@@ -121,10 +121,10 @@ void writeTableMd(const std::string& path, const Metrics& m, const ReportContext
         << " |\n\n";
     out << "| duration [s] | distance [m] | final drift [m] | drift [% of distance] | initialized "
            "| init time [s] |\n|---|---|---|---|---|---|\n";
-    out << fmt::format("| {:.1f} | {:.2f} | {:.3f} | {} | {} | {} |\n\n", lt.duration_s,
-                       lt.distance_m, lt.final_drift_m, cell(lt.drift_percent, 2),
-                       m.initialized ? (*m.initialized ? "yes" : "no") : "n/a",
-                       cell(m.init_time_s, 2));
+    out << fmt::format(
+        "| {:.1f} | {:.2f} ({}) | {:.3f} | {} | {} | {} |\n\n", lt.duration_s, lt.distance_m,
+        lt.distance_source, lt.final_drift_m, cell(lt.drift_percent, 2),
+        m.initialized ? (*m.initialized ? "yes" : "no") : "n/a", cell(m.init_time_s, 2));
     if (!lt.rpe.empty()) {
       out << "| RPE segment [m] | pairs | translation RMSE [m] | rotation RMSE [deg] |\n"
              "|---|---|---|---|\n";
@@ -156,6 +156,7 @@ void writeMetricsJson(const std::string& path, const Metrics& m, const ReportCon
   Json& l = j["long_term"];
   l["duration_s"] = lt.duration_s;
   l["distance_m"] = lt.distance_m;
+  l["distance_source"] = lt.distance_source;
   l["ate_rmse_m"] = axisJson(lt.ate_m);
   l["max_abs_error_m"] = vecJson(lt.max_abs_error_m, "x", "y", "z");
   l["final_drift_m"] = lt.final_drift_m;

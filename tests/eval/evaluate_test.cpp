@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <random>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -19,9 +21,9 @@ using test::FixtureOptions;
 
 // RTK is interpolated linearly between 10 Hz fixes of a curved path: the chord error is at most
 // |a| dt^2 / 8 = 0.2 m/s^2 * 0.01 s^2 / 8 = 2.5e-4 m (plus the lever arm swinging at 0.05 rad/s:
-// 0.2 m * (0.005 rad)^2 / 8, negligible), and rtk0/data.csv rounds altitudes to 1 mm (+-0.5 mm).
-// 1e-3 m bounds their sum.
-constexpr double kInterpTolM = 1e-3;
+// 0.2 m * (0.005 rad)^2 / 8, negligible), and rtk0/data.csv rounds altitudes to 4 decimals
+// (+-0.05 mm; latitude and longitude to 1e-10 deg, ~1e-5 m). 5e-4 m bounds their sum.
+constexpr double kInterpTolM = 5e-4;
 
 std::string testDir() { return test::freshTestDir("hvio_eval_"); }
 
@@ -91,8 +93,9 @@ TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
     if (t > test::kWindowStartS + 1e-9) distance += (test::truthPosition(t) - previous).norm();
     previous = test::truthPosition(t);
   }
-  // Interpolation errors are sagittas, across the path: second order in the length.
-  EXPECT_NEAR(m.long_term.distance_m, distance, 1e-3 * distance);
+  // Distance runs along the ground truth, which holds every estimate time (9 digits in the csv).
+  EXPECT_EQ(m.long_term.distance_source, "groundtruth");
+  EXPECT_NEAR(m.long_term.distance_m, distance, 1e-6 * distance);
   ASSERT_TRUE(m.long_term.drift_percent);
   EXPECT_NEAR(*m.long_term.drift_percent,
               100.0 * m.long_term.final_drift_m / m.long_term.distance_m, 1e-9);
@@ -104,14 +107,15 @@ TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
   EXPECT_TRUE(fs::exists(r.table_md));
 
   // E is centred on the first RTK fix, the antenna at t = 0, so the ground truth's ENU world is
-  // shifted by minus that antenna position. rtk0/data.csv stores the altitude to 1 mm (6
-  // significant digits), which bounds the error of that origin; the tangent planes being 0.2 m
-  // apart rotates them by ~3e-8 rad, negligible.
+  // shifted by minus that antenna position. rtk0/data.csv stores the altitude to 0.1 mm (4
+  // decimals) and latitude and longitude to 1e-10 deg (~1e-5 m), which bounds the error of that
+  // origin to ~6e-5 m; the tangent planes being 0.2 m apart rotates them by ~3e-8 rad,
+  // negligible.
   const YAML::Node j = YAML::LoadFile(r.metrics_json);
   const Vec3 offset(j["reference"]["groundtruth_offset_enu_m"]["x"].as<double>(),
                     j["reference"]["groundtruth_offset_enu_m"]["y"].as<double>(),
                     j["reference"]["groundtruth_offset_enu_m"]["z"].as<double>());
-  EXPECT_LT((offset + test::truthAttitude(0.0) * test::kLeverArm).norm(), 1e-3);
+  EXPECT_LT((offset + test::truthAttitude(0.0) * test::kLeverArm).norm(), 1e-4);
   EXPECT_LT(j["reference"]["groundtruth_offset_residual_m"].as<double>(), kInterpTolM);
   EXPECT_EQ(j["reference"]["rtk_rows_skipped_not_fixed"].as<int>(), 0);
   EXPECT_EQ(j["association"]["rows_outside_reference"].as<int>(), 0);
@@ -120,6 +124,90 @@ TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
 }
 
 YAML::Node readMetrics(const EvalResult& r) { return YAML::LoadFile(r.metrics_json); }
+
+// A rig at rest for 3 s, climbing straight up by climb_m over 6 s (cosine speed profile), at rest
+// again until 20 s; climb_m = 0 is at rest throughout.
+Vec3 climbPosition(double t, double climb_m) {
+  const double s = std::clamp((t - 3.0) / 6.0, 0.0, 1.0);
+  return Vec3(0.0, 0.0, 0.2 + climb_m * 0.5 * (1.0 - std::cos(M_PI * s)));
+}
+
+// RTK at 10 Hz with the simulator's Gaussian noise (1, 1, 2 cm, in the std columns), no lever
+// arm, an exact estimate at 20 Hz without run.json and, if asked, ground truth at 200 Hz.
+std::string noisyClimbDir(double climb_m, bool groundtruth) {
+  const std::string dir = testDir();
+  const std::string mav0 = dir + "/dataset/mav0";
+  fs::create_directories(mav0 + "/rtk0");
+  fs::create_directories(dir + "/run");
+  const GeographicLib::LocalCartesian origin(47.3977, 8.5456, 410.0);
+  const Vec3 sigma(0.01, 0.01, 0.02);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  std::vector<RtkSample> rtk;
+  for (int i = 0; i <= 200; ++i) {
+    const Vec3 p = climbPosition(i / 10.0, climb_m) +
+                   sigma.cwiseProduct(Vec3(normal(rng), normal(rng), normal(rng)));
+    RtkSample r;
+    r.t_ns = test::kT0Ns + secondsToNs(i / 10.0);
+    origin.Reverse(p.x(), p.y(), p.z(), r.latitude_deg, r.longitude_deg, r.altitude_m);
+    r.std_enu_m = sigma;
+    rtk.push_back(r);
+  }
+  writeRtkCsv(mav0 + "/rtk0/data.csv", rtk);
+  writeRtkSensorYaml(mav0 + "/rtk0/sensor.yaml", RtkCalibration{}, "test antenna");
+  const auto states = [&](int rate_hz) {
+    std::vector<NavState> out;
+    for (int i = 0; i <= 20 * rate_hz; ++i) {
+      NavState s;
+      s.t_ns = test::kT0Ns + secondsToNs(static_cast<double>(i) / rate_hz);
+      s.p_w_b = climbPosition(static_cast<double>(i) / rate_hz, climb_m);
+      out.push_back(s);
+    }
+    return out;
+  };
+  if (groundtruth) {
+    fs::create_directories(mav0 + "/state_groundtruth_estimate0");
+    writeStateCsv(mav0 + "/state_groundtruth_estimate0/data.csv", states(200));
+  }
+  writeStateCsv(dir + "/run/trajectory.csv", states(20));
+  return dir;
+}
+
+TEST(EvaluateDistance, NoisyRtkAtRestIsNoDistanceNoDriftPercentNoRpe) {
+  // The raw polyline through 200 noisy fixes is ~200 * 3.5 cm = 7 m (the mean distance between
+  // two fixes with 1, 1, 2 cm noise); the noise-suppressed track keeps it one group.
+  const EvalResult r = evaluateRun(datasetOptions(noisyClimbDir(0.0, false)));
+  const LongTermMetrics& lt = r.metrics.long_term;
+  EXPECT_EQ(lt.distance_source, "rtk_noise_suppressed");
+  EXPECT_LT(lt.distance_m, 0.01);
+  EXPECT_FALSE(lt.drift_percent);
+  EXPECT_TRUE(lt.rpe.empty());
+  const YAML::Node j = readMetrics(r);
+  EXPECT_EQ(j["long_term"]["distance_source"].as<std::string>(), "rtk_noise_suppressed");
+  EXPECT_TRUE(j["long_term"]["drift_percent_of_distance"].IsNull());
+}
+
+TEST(EvaluateDistance, NoisyRtkOnAStraightClimbMeasuresTheClimb) {
+  // At rest at both ends, the first and last group means are the end points to
+  // |sigma| / sqrt(30 rows) ~ 5 mm; between them the means lie on the line up to their own
+  // noise, which lengthens each ~15 cm group by ~(1.5 cm)^2 / (2 * 15 cm) ~ 1 mm (< 1 %). 2 %
+  // bounds both; the raw RTK polyline is ~+100 % (see above).
+  const EvalResult r = evaluateRun(datasetOptions(noisyClimbDir(5.8, false)));
+  EXPECT_EQ(r.metrics.long_term.distance_source, "rtk_noise_suppressed");
+  EXPECT_NEAR(r.metrics.long_term.distance_m, 5.8, 0.02 * 5.8);
+}
+
+TEST(EvaluateDistance, GroundTruthPathIsUsedWhenPresent) {
+  // The ground truth holds every estimate time and climbs monotonically by 5.8 m: its path is
+  // 5.8 m to the 9 decimals of the csv; the RPE segments are 10..50 % of it.
+  const EvalResult r = evaluateRun(datasetOptions(noisyClimbDir(5.8, true)));
+  const LongTermMetrics& lt = r.metrics.long_term;
+  EXPECT_EQ(lt.distance_source, "groundtruth");
+  EXPECT_NEAR(lt.distance_m, 5.8, 1e-6);
+  std::vector<double> segments;
+  for (const RpeSegment& s : lt.rpe) segments.push_back(s.segment_m);
+  EXPECT_EQ(segments, defaultRpeSegments(5.8));
+}
 
 TEST(Evaluate, NedReexpressesTheSameErrors) {
   const std::string dir = fixtureDir();

@@ -19,10 +19,29 @@ TEST(Rmse, PerAxisAndNormByHand) {
   EXPECT_THROW(rmse({}), std::invalid_argument);
 }
 
-TEST(Rmse, MaxAbsAndPathLength) {
+TEST(Rmse, MaxAbsAndDistanceAlong) {
   EXPECT_TRUE(maxAbs({Vec3(1, -5, 0), Vec3(-2, 3, 0.5)}).isApprox(Vec3(2, 5, 0.5)));
-  EXPECT_DOUBLE_EQ(pathLength({Vec3(0, 0, 0), Vec3(3, 4, 0), Vec3(3, 4, 2)}), 7.0);
-  EXPECT_DOUBLE_EQ(pathLength({Vec3(1, 1, 1)}), 0.0);
+  EXPECT_EQ(distanceAlong({Vec3(0, 0, 0), Vec3(3, 4, 0), Vec3(3, 4, 2)}),
+            (std::vector<double>{0.0, 5.0, 7.0}));
+  EXPECT_EQ(distanceAlong({Vec3(1, 1, 1)}), (std::vector<double>{0.0}));
+  EXPECT_TRUE(distanceAlong({}).empty());
+}
+
+TEST(DistanceAlongNoisy, JitterAtRestIsNoDistanceAndAJumpIsCountedBetweenGroupMeans) {
+  // +-2 cm of jitter around two rest points 1 m apart, sigma 1 cm, k = 3: within one group every
+  // point is at most 4 cm (< 3 cm * sqrt(2) for the second point, < 3 cm * sqrt(1 + 1/m) later
+  // since the running mean stays within 2 cm) from the mean, and the jump is 1 m. The means are
+  // the rest points exactly (pairs of +-2 cm cancel), so the distance is 1 m, from the jump on.
+  std::vector<Vec3> points;
+  for (int i = 0; i < 20; ++i) {
+    const double jitter = (i % 2 == 0 ? 0.02 : -0.02);
+    points.push_back(Vec3(i < 10 ? 0.0 : 1.0, jitter, 0.0));
+  }
+  const std::vector<double> along = distanceAlongNoisy(points, std::vector<double>(20, 0.01), 3.0);
+  for (int i = 0; i < 20; ++i) EXPECT_NEAR(along[i], i < 10 ? 0.0 : 1.0, 1e-12) << i;
+  // Without the noise model (k = 0) every jitter counts: 19 steps of at least 4 cm.
+  EXPECT_GT(distanceAlongNoisy(points, std::vector<double>(20, 0.01), 0.0).back(), 19 * 0.04);
+  EXPECT_TRUE(distanceAlongNoisy({}, {}, 3.0).empty());
 }
 
 Mat3 fromEuler(double roll, double pitch, double yaw) {
@@ -60,13 +79,14 @@ TEST(Rpe, ScaleErrorOnAStraightLine) {
   // the 11 samples give 9 pairs (i = 0..8, j = i + 2).
   const PoseSeries ref = line(1.0, 11);
   const PoseSeries est = line(1.1, 11);
-  const std::vector<RpeSegment> r = relativePoseError(ref, est, true, {2.0, 20.0});
+  const std::vector<RpeSegment> r =
+      relativePoseError(ref, est, distanceAlong(ref.p), true, {2.0, 20.0});
   ASSERT_EQ(r.size(), 1u);  // no pair spans 20 m
   EXPECT_EQ(r[0].pairs, 9u);
   EXPECT_NEAR(r[0].trans_rmse_m, 0.2, 1e-12);
   ASSERT_TRUE(r[0].rot_rmse_deg);
   EXPECT_NEAR(*r[0].rot_rmse_deg, 0.0, 1e-12);
-  EXPECT_FALSE(relativePoseError(ref, est, false, {2.0})[0].rot_rmse_deg);
+  EXPECT_FALSE(relativePoseError(ref, est, distanceAlong(ref.p), false, {2.0})[0].rot_rmse_deg);
 }
 
 TEST(Rpe, ConstantYawRateErrorGivesTheSameRotationErrorPerSegment) {
@@ -76,7 +96,7 @@ TEST(Rpe, ConstantYawRateErrorGivesTheSameRotationErrorPerSegment) {
   for (size_t i = 0; i < est.R.size(); ++i) {
     est.R[i] = Eigen::AngleAxisd(0.01 * static_cast<double>(i), Vec3::UnitZ()).matrix();
   }
-  const std::vector<RpeSegment> r = relativePoseError(ref, est, true, {3.0});
+  const std::vector<RpeSegment> r = relativePoseError(ref, est, distanceAlong(ref.p), true, {3.0});
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].pairs, 8u);
   EXPECT_NEAR(*r[0].rot_rmse_deg, 0.03 / kDeg, 1e-9);
@@ -91,7 +111,7 @@ TEST(Rpe, TranslationErrorIsExpressedInTheStartFrame) {
     est.p.push_back(R * ref.p[i]);
     est.R.push_back(R);
   }
-  const std::vector<RpeSegment> r = relativePoseError(ref, est, true, {1.0});
+  const std::vector<RpeSegment> r = relativePoseError(ref, est, distanceAlong(ref.p), true, {1.0});
   EXPECT_NEAR(r[0].trans_rmse_m, 0.0, 1e-12);
   EXPECT_NEAR(*r[0].rot_rmse_deg, 0.0, 1e-9);
 }
