@@ -5,9 +5,11 @@
 
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
 #include "core/time.h"
+#include "eval/output_folder.h"
 #include "eval/report.h"
 #include "eval/run_info.h"
 #include "eval/trajectory.h"
@@ -492,6 +494,21 @@ ReportContext reportContext(const EvalOptions& options, const Inputs& in, const 
   return context;
 }
 
+// An earlier `hvio eval` output: its metrics.json says so (or, written before that marker, has
+// the evaluator's long_term, alignment and estimate sections).
+bool isEvalFolder(const std::string& dir) {
+  const fs::path metrics = fs::path(dir) / "metrics.json";
+  if (!fs::is_regular_file(metrics)) return false;
+  try {
+    const YAML::Node j = YAML::LoadFile(metrics.string());
+    if (!j.IsMap()) return false;
+    if (j["written_by"]) return j["written_by"].as<std::string>() == kMetricsWrittenBy;
+    return j["long_term"].IsMap() && j["alignment"].IsMap() && j["estimate"].IsMap();
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 TimeWindow parseTimeWindow(const std::string& text, const std::string& field) {
@@ -530,6 +547,10 @@ EvalResult evaluateRun(const EvalOptions& options) {
                      "give --dataset and --run, or --reference and --estimate");
   }
   const Inputs in = file_mode ? loadFileInputs(options) : loadDatasetInputs(options);
+  EvalResult result;
+  result.out_dir = options.out_dir.empty() ? in.default_out_dir : options.out_dir;
+  // Before any work: a folder that is not ours is refused, not found out at the end.
+  checkReplaceableFolder(result.out_dir, "--out", isEvalFolder);
   const Trajectory& est = in.estimate.trajectory;
   const int64_t t0_ns = est.t_ns.front();
   const int64_t max_gap_ns = maxGapNs(options.params);
@@ -558,7 +579,6 @@ EvalResult evaluateRun(const EvalOptions& options) {
   const std::vector<ErrorRow> rows =
       errorRows(a, in.reference, fit.T_E_w, options.frame, t0_ns, window);
 
-  EvalResult result;
   Metrics& m = result.metrics;
   m.frame = options.frame;
   m.align = options.align;
@@ -567,24 +587,22 @@ EvalResult evaluateRun(const EvalOptions& options) {
                                 options.params, window_source);
   addRunInfo(&m, in.run, t0_ns);
 
-  result.out_dir = options.out_dir.empty() ? in.default_out_dir : options.out_dir;
-  std::error_code ec;
-  fs::create_directories(result.out_dir, ec);
-  if (ec || !fs::is_directory(result.out_dir)) {
-    throw InputError(result.out_dir, 0, "--out", "cannot create the output folder");
-  }
   const ReportContext context = reportContext(options, in, a, fit, t0_ns);
-  result.errors_csv = (fs::path(result.out_dir) / "errors.csv").string();
-  result.table_md = (fs::path(result.out_dir) / "table.md").string();
-  result.metrics_json = (fs::path(result.out_dir) / "metrics.json").string();
-  writeErrorsCsv(result.errors_csv, rows);
-  writeTableMd(result.table_md, m, context);
-  writeMetricsJson(result.metrics_json, m, context);
+  const fs::path out(result.out_dir);
+  result.errors_csv = (out / "errors.csv").string();
+  result.table_md = (out / "table.md").string();
+  result.metrics_json = (out / "metrics.json").string();
+  writeFolderAtomically(result.out_dir, "--out", isEvalFolder, [&](const std::string& tmp_dir) {
+    const fs::path tmp(tmp_dir);
+    writeErrorsCsv((tmp / "errors.csv").string(), rows);
+    writeTableMd((tmp / "table.md").string(), m, context);
+    writeMetricsJson((tmp / "metrics.json").string(), m, context);
+    if (options.plots) {
+      result.plots = plotEvaluation(options.plot, tmp_dir, in.run ? in.run->path : std::string());
+    }
+  });
+  for (std::string& png : result.plots.pngs) png = (out / fs::path(png).filename()).string();
   spdlog::info("wrote {}, {}, {}", result.metrics_json, result.errors_csv, result.table_md);
-  if (options.plots) {
-    result.plots =
-        plotEvaluation(options.plot, result.out_dir, in.run ? in.run->path : std::string());
-  }
   return result;
 }
 

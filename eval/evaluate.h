@@ -117,8 +117,12 @@ struct EvalResult {
   PlotResult plots;
 };
 
-// Evaluates, writes metrics.json, errors.csv, table.md (each atomically) and, if enabled, the
-// plots into the out dir. Throws InputError for bad or missing input.
+// Evaluates, then writes metrics.json, errors.csv, table.md and, if enabled, the plots into a
+// fresh "<out>.partial" folder that replaces the out dir only when all are written, so the out
+// dir holds one evaluation, never a mix (writeFolderAtomically). An existing out dir is replaced
+// only if it is empty or an earlier eval folder (its metrics.json written by hvio eval); any other
+// file or non-empty folder is an InputError before anything is computed. Throws InputError for
+// bad or missing input.
 EvalResult evaluateRun(const EvalOptions& options);
 
 }  // namespace hvio::eval

@@ -125,6 +125,17 @@ TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
 
 YAML::Node readMetrics(const EvalResult& r) { return YAML::LoadFile(r.metrics_json); }
 
+std::vector<double> lastErrorsRow(const std::string& errors_csv) {
+  std::ifstream csv(errors_csv);
+  std::string line;
+  std::string last;
+  while (std::getline(csv, line)) last = line;
+  std::vector<double> v;
+  std::stringstream ss(last);
+  for (std::string f; std::getline(ss, f, ',');) v.push_back(std::stod(f));
+  return v;
+}
+
 // A rig at rest for 3 s, climbing straight up by climb_m over 6 s (cosine speed profile), at rest
 // again until 20 s; climb_m = 0 is at rest throughout.
 Vec3 climbPosition(double t, double climb_m) {
@@ -222,13 +233,7 @@ TEST(Evaluate, NedReexpressesTheSameErrors) {
   EXPECT_NEAR(ned.long_term.ate_m.norm, enu.long_term.ate_m.norm, 1e-12);
   EXPECT_EQ(readMetrics(r)["frame"].as<std::string>(), "ned");
   // The drift is -0.01 m/s up: +0.01 m/s down in the last errors.csv row.
-  std::ifstream csv(r.errors_csv);
-  std::string line;
-  std::string last;
-  while (std::getline(csv, line)) last = line;
-  std::vector<double> v;
-  std::stringstream ss(last);
-  for (std::string f; std::getline(ss, f, ',');) v.push_back(std::stod(f));
+  const std::vector<double> v = lastErrorsRow(r.errors_csv);
   EXPECT_NEAR(v[11], 0.01 * (29.5 - test::kWindowEndS), kInterpTolM);  // e_z
   EXPECT_NEAR(v[10], 0.02 * (29.5 - test::kWindowEndS), kInterpTolM);  // e_y (east)
 }
@@ -428,6 +433,74 @@ void expectInputError(const EvalOptions& o, const std::string& file_part,
     EXPECT_NE(e.file().find(file_part), std::string::npos) << e.what();
     EXPECT_NE(e.field().find(field_part), std::string::npos) << e.what();
   }
+}
+
+std::string fileContents(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(EvaluateOutput, ThePreviousEvalFolderIsReplacedAsAWholeNeverMixed) {
+  // A NED evaluation, then an ENU one into the same folder. The files used to be renamed into
+  // the old folder one by one: a table.md that cannot be replaced (here a non-empty folder of
+  // that name) stopped the second evaluation after errors.csv, beside the old metrics.json.
+  const std::string dir = fixtureDir();
+  EvalOptions o = datasetOptions(dir);
+  o.frame = EvalFrame::kNed;
+  const EvalResult first = evaluateRun(o);
+  fs::remove(first.table_md);
+  fs::create_directories(first.table_md + "/x");
+  o.frame = EvalFrame::kEnu;
+  const EvalResult second = evaluateRun(o);
+  EXPECT_EQ(second.out_dir, first.out_dir);
+  EXPECT_EQ(readMetrics(second)["frame"].as<std::string>(), "enu");
+  EXPECT_TRUE(fs::is_regular_file(second.table_md));
+  // errors.csv is the ENU one: the drift is -0.01 m/s up, so e_z of the last row is negative.
+  EXPECT_NEAR(lastErrorsRow(second.errors_csv)[11], -0.01 * (29.5 - test::kWindowEndS),
+              kInterpTolM);
+  EXPECT_FALSE(fs::exists(second.out_dir + ".partial"));
+  EXPECT_FALSE(fs::exists(second.out_dir + ".previous"));
+}
+
+TEST(EvaluateOutput, AFailingEvaluationLeavesThePreviousEvalFolderUntouched) {
+  const std::string dir = fixtureDir();
+  const EvalResult first = evaluateRun(datasetOptions(dir));
+  const std::string metrics = fileContents(first.metrics_json);
+  const std::string errors = fileContents(first.errors_csv);
+  EvalOptions o = datasetOptions(dir);
+  o.init_window = parseTimeWindow("100:200", "--init-window");  // after the data
+  expectInputError(o, "--init-window", "");
+  EXPECT_EQ(fileContents(first.metrics_json), metrics);
+  EXPECT_EQ(fileContents(first.errors_csv), errors);
+  EXPECT_TRUE(fs::exists(first.table_md));
+  EXPECT_FALSE(fs::exists(first.out_dir + ".partial"));
+}
+
+TEST(EvaluateOutput, OnlyAnEarlierEvalFolderIsReplaced) {
+  const std::string dir = fixtureDir();
+  EvalOptions o = datasetOptions(dir);
+  o.out_dir = dir + "/out";
+  fs::create_directories(o.out_dir);
+  // metrics.json of an evaluator from before the written_by marker: replaced.
+  std::ofstream(o.out_dir + "/metrics.json")
+      << "{\"long_term\": {}, \"alignment\": {}, \"estimate\": {}}\n";
+  EXPECT_EQ(readMetrics(evaluateRun(o))["written_by"].as<std::string>(), "hvio eval");
+  // Anything else that is not empty is the user's: refused before any work, left as it was.
+  for (const std::string text : {"{\"written_by\": \"another tool\"}\n", "not json: [\n"}) {
+    fs::remove_all(o.out_dir);
+    fs::create_directories(o.out_dir);
+    std::ofstream(o.out_dir + "/metrics.json") << text;
+    expectInputError(o, "out", "--out");
+    EXPECT_EQ(fileContents(o.out_dir + "/metrics.json"), text);
+    EXPECT_FALSE(fs::exists(o.out_dir + "/errors.csv"));
+  }
+  fs::remove_all(o.out_dir);
+  fs::create_directories(o.out_dir);
+  std::ofstream(o.out_dir + "/notes.txt") << "mine";
+  expectInputError(o, "out", "--out");
+  EXPECT_EQ(fileContents(o.out_dir + "/notes.txt"), "mine");
 }
 
 TEST(EvaluateBadInput, EmptyRun) {
