@@ -9,15 +9,18 @@
 
 #include "core/error.h"
 #include "core/time.h"
-#include "eval/output_folder.h"
 #include "eval/report.h"
 #include "eval/run_info.h"
 #include "eval/trajectory.h"
 #include "io/asl_files.h"
 #include "io/asl_reader.h"
 #include "io/sensor_yaml.h"
+#include "io/staged_directory.h"
 
 namespace hvio::eval {
+
+// Marker kind of an eval folder (io/staged_directory.h): only those are ever replaced.
+constexpr const char* kEvalKind = "eval";
 namespace fs = std::filesystem;
 namespace {
 
@@ -494,21 +497,6 @@ ReportContext reportContext(const EvalOptions& options, const Inputs& in, const 
   return context;
 }
 
-// An earlier `hvio eval` output: its metrics.json says so (or, written before that marker, has
-// the evaluator's long_term, alignment and estimate sections).
-bool isEvalFolder(const std::string& dir) {
-  const fs::path metrics = fs::path(dir) / "metrics.json";
-  if (!fs::is_regular_file(metrics)) return false;
-  try {
-    const YAML::Node j = YAML::LoadFile(metrics.string());
-    if (!j.IsMap()) return false;
-    if (j["written_by"]) return j["written_by"].as<std::string>() == kMetricsWrittenBy;
-    return j["long_term"].IsMap() && j["alignment"].IsMap() && j["estimate"].IsMap();
-  } catch (const YAML::Exception&) {
-    return false;
-  }
-}
-
 }  // namespace
 
 TimeWindow parseTimeWindow(const std::string& text, const std::string& field) {
@@ -550,7 +538,7 @@ EvalResult evaluateRun(const EvalOptions& options) {
   EvalResult result;
   result.out_dir = options.out_dir.empty() ? in.default_out_dir : options.out_dir;
   // Before any work: a folder that is not ours is refused, not found out at the end.
-  checkReplaceableFolder(result.out_dir, "--out", isEvalFolder);
+  StagedDirectory::checkReplaceable(result.out_dir, kEvalKind, "--out");
   const Trajectory& est = in.estimate.trajectory;
   const int64_t t0_ns = est.t_ns.front();
   const int64_t max_gap_ns = maxGapNs(options.params);
@@ -592,15 +580,16 @@ EvalResult evaluateRun(const EvalOptions& options) {
   result.errors_csv = (out / "errors.csv").string();
   result.table_md = (out / "table.md").string();
   result.metrics_json = (out / "metrics.json").string();
-  writeFolderAtomically(result.out_dir, "--out", isEvalFolder, [&](const std::string& tmp_dir) {
-    const fs::path tmp(tmp_dir);
-    writeErrorsCsv((tmp / "errors.csv").string(), rows);
-    writeTableMd((tmp / "table.md").string(), m, context);
-    writeMetricsJson((tmp / "metrics.json").string(), m, context);
-    if (options.plots) {
-      result.plots = plotEvaluation(options.plot, tmp_dir, in.run ? in.run->path : std::string());
-    }
-  });
+  StagedDirectory staged(result.out_dir, kEvalKind, "--out");
+  const fs::path tmp(staged.path());
+  writeErrorsCsv((tmp / "errors.csv").string(), rows);
+  writeTableMd((tmp / "table.md").string(), m, context);
+  writeMetricsJson((tmp / "metrics.json").string(), m, context);
+  if (options.plots) {
+    result.plots =
+        plotEvaluation(options.plot, staged.path(), in.run ? in.run->path : std::string());
+  }
+  staged.commit();
   for (std::string& png : result.plots.pngs) png = (out / fs::path(png).filename()).string();
   spdlog::info("wrote {}, {}, {}", result.metrics_json, result.errors_csv, result.table_md);
   return result;

@@ -138,7 +138,6 @@ void writeTableMd(const std::string& path, const Metrics& m, const ReportContext
 
 void writeMetricsJson(const std::string& path, const Metrics& m, const ReportContext& c) {
   Json j = Json::object();
-  j["written_by"] = kMetricsWrittenBy;
   j["frame"] = toString(m.frame);
   j["align"] = toString(m.align);
   if (m.init_window) {

@@ -55,9 +55,6 @@ struct ReportContext {
   std::optional<double> fit_horizontal_spread_m;  // posyaw only
 };
 
-// metrics.json's "written_by": marks a folder as an earlier eval output that may be replaced.
-inline constexpr const char* kMetricsWrittenBy = "hvio eval";
-
 void writeErrorsCsv(const std::string& path, const std::vector<ErrorRow>& rows);
 void writeTableMd(const std::string& path, const Metrics& m, const ReportContext& context);
 void writeMetricsJson(const std::string& path, const Metrics& m, const ReportContext& context);

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "eval/fixture.h"
+#include "test_utils.h"
 
 namespace hvio::eval {
 namespace {
@@ -460,8 +461,7 @@ TEST(EvaluateOutput, ThePreviousEvalFolderIsReplacedAsAWholeNeverMixed) {
   // errors.csv is the ENU one: the drift is -0.01 m/s up, so e_z of the last row is negative.
   EXPECT_NEAR(lastErrorsRow(second.errors_csv)[11], -0.01 * (29.5 - test::kWindowEndS),
               kInterpTolM);
-  EXPECT_FALSE(fs::exists(second.out_dir + ".partial"));
-  EXPECT_FALSE(fs::exists(second.out_dir + ".previous"));
+  EXPECT_FALSE(hvio::test::hasSiblingLeftovers(second.out_dir));
 }
 
 TEST(EvaluateOutput, AFailingEvaluationLeavesThePreviousEvalFolderUntouched) {
@@ -475,32 +475,26 @@ TEST(EvaluateOutput, AFailingEvaluationLeavesThePreviousEvalFolderUntouched) {
   EXPECT_EQ(fileContents(first.metrics_json), metrics);
   EXPECT_EQ(fileContents(first.errors_csv), errors);
   EXPECT_TRUE(fs::exists(first.table_md));
-  EXPECT_FALSE(fs::exists(first.out_dir + ".partial"));
+  EXPECT_FALSE(hvio::test::hasSiblingLeftovers(first.out_dir));
 }
 
 TEST(EvaluateOutput, OnlyAnEarlierEvalFolderIsReplaced) {
   const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.out_dir = dir + "/out";
-  fs::create_directories(o.out_dir);
-  // metrics.json of an evaluator from before the written_by marker: replaced.
-  std::ofstream(o.out_dir + "/metrics.json")
-      << "{\"long_term\": {}, \"alignment\": {}, \"estimate\": {}}\n";
-  EXPECT_EQ(readMetrics(evaluateRun(o))["written_by"].as<std::string>(), "hvio eval");
-  // Anything else that is not empty is the user's: refused before any work, left as it was.
-  for (const std::string text : {"{\"written_by\": \"another tool\"}\n", "not json: [\n"}) {
+  evaluateRun(o);
+  EXPECT_TRUE(fs::exists(o.out_dir + "/.hvio-eval"));
+  evaluateRun(o);  // an earlier eval folder: replaced
+  // Anything else that is not empty is the user's, even a metrics.json: refused before any
+  // work, left as it was.
+  for (const std::string name : {"metrics.json", "notes.txt"}) {
     fs::remove_all(o.out_dir);
     fs::create_directories(o.out_dir);
-    std::ofstream(o.out_dir + "/metrics.json") << text;
+    std::ofstream(o.out_dir + "/" + name) << "mine";
     expectInputError(o, "out", "--out");
-    EXPECT_EQ(fileContents(o.out_dir + "/metrics.json"), text);
+    EXPECT_EQ(fileContents(o.out_dir + "/" + name), "mine");
     EXPECT_FALSE(fs::exists(o.out_dir + "/errors.csv"));
   }
-  fs::remove_all(o.out_dir);
-  fs::create_directories(o.out_dir);
-  std::ofstream(o.out_dir + "/notes.txt") << "mine";
-  expectInputError(o, "out", "--out");
-  EXPECT_EQ(fileContents(o.out_dir + "/notes.txt"), "mine");
 }
 
 TEST(EvaluateBadInput, EmptyRun) {
