@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <GeographicLib/NormalGravity.hpp>
+
 namespace hvio::sim {
 
 bool applyImuModel(const std::string& model, ImuParams* params) {
@@ -22,8 +24,9 @@ bool applyImuModel(const std::string& model, ImuParams* params) {
   return true;
 }
 
-ImuSimulator::ImuSimulator(const ImuParams& params, uint64_t seed)
+ImuSimulator::ImuSimulator(const ImuParams& params, double gravity_mps2, uint64_t seed)
     : params_(params),
+      gravity_mps2_(gravity_mps2),
       rng_(seed ^ 0x1a2b3c4d5e6full),
       bias_gyro_(params.gyro_bias0_radps),
       bias_accel_(params.accel_bias0_mps2) {}
@@ -37,7 +40,7 @@ ImuSample ImuSimulator::measure(int64_t t_ns, const TrajectoryPoint& truth) {
   ImuSample sample;
   sample.t_ns = t_ns;
   sample.w_b_radps = truth.w_b_radps + bias_gyro_;
-  sample.a_b_mps2 = truth.specificForce() + bias_accel_;
+  sample.a_b_mps2 = truth.specificForce(gravity_mps2_) + bias_accel_;
   if (!params_.noise) return sample;
   // Discrete white noise of a density sampled at rate_hz: sigma_d = density * sqrt(rate);
   // the random walk over one period: sigma = density * sqrt(dt).
@@ -47,6 +50,13 @@ ImuSample ImuSimulator::measure(int64_t t_ns, const TrajectoryPoint& truth) {
   bias_gyro_ += params_.gyro_random_walk / sqrt_rate * gaussian3();
   bias_accel_ += params_.accel_random_walk / sqrt_rate * gaussian3();
   return sample;
+}
+
+double originGravityMps2(const RtkParams& origin) {
+  double gamma_north = 0.0, gamma_up = 0.0;
+  GeographicLib::NormalGravity::WGS84().Gravity(origin.origin_latitude_deg,
+                                                origin.origin_altitude_m, gamma_north, gamma_up);
+  return std::hypot(gamma_north, gamma_up);
 }
 
 RtkSimulator::RtkSimulator(const RtkParams& params, uint64_t seed)

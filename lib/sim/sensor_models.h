@@ -30,7 +30,8 @@ bool applyImuModel(const std::string& model, ImuParams* params);
 
 class ImuSimulator {
  public:
-  ImuSimulator(const ImuParams& params, uint64_t seed);
+  // gravity_mps2: the world's gravity (the trajectory's), part of every specific force.
+  ImuSimulator(const ImuParams& params, double gravity_mps2, uint64_t seed);
 
   // Measurement at t_ns of the truth; advances the bias random walk by one sample period.
   ImuSample measure(int64_t t_ns, const TrajectoryPoint& truth);
@@ -41,6 +42,7 @@ class ImuSimulator {
   Vec3 gaussian3();
 
   ImuParams params_;
+  double gravity_mps2_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   Vec3 bias_gyro_;
@@ -58,6 +60,11 @@ struct RtkParams {
   double sigma_vertical_m = 0.02;
   bool noise = true;
 };
+
+// Magnitude of WGS84 normal gravity (GeographicLib::NormalGravity, centrifugal part included)
+// at the world origin: the simulated world's gravity, constant over the few hundred metres
+// and tens of metres of height a flight spans (it changes by 3e-6 m/s^2 per metre up).
+double originGravityMps2(const RtkParams& origin);
 
 class RtkSimulator {
  public:

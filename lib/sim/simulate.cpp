@@ -282,7 +282,7 @@ std::unique_ptr<Scene> makeScene(const SimParams& params) {
 Trajectory makeTrajectory(const SimParams& params, const Scene& scene) {
   std::vector<Waypoint> waypoints = params.waypoints;
   for (Waypoint& w : waypoints) w.p_w_b.z() += scene.supportHeight();
-  return Trajectory(waypoints, params.vibration, params.seed);
+  return Trajectory(waypoints, params.vibration, originGravityMps2(params.rtk), params.seed);
 }
 
 void simulate(const SimParams& params, const std::string& out_dir,
@@ -293,7 +293,7 @@ void simulate(const SimParams& params, const std::string& out_dir,
   const Illumination illumination(params.illumination, params.seed);
   const CameraRenderer left(calib.cam0.model, params.render, 1.0);
   const CameraRenderer right(calib.cam1.model, params.render, params.rig.right_gain);
-  ImuSimulator imu(params.imu, params.seed);
+  ImuSimulator imu(params.imu, trajectory.gravityMps2(), params.seed);
   RtkSimulator rtk(params.rtk, params.seed);
 
   const int64_t imu_period_ns = std::llround(1e9 / params.imu.rate_hz);

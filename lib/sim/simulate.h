@@ -59,7 +59,8 @@ SimParams loadSimParams(const ConfigSection& root);
 
 // Sensor calibration of the simulated rig as written to the sensor.yaml files.
 Calibration makeCalibration(const SimParams& params);
-// The ground-truth trajectory (waypoints lifted to the scene's support height).
+// The ground-truth trajectory (waypoints lifted to the scene's support height) in the
+// world's gravity, originGravityMps2(params.rtk).
 Trajectory makeTrajectory(const SimParams& params, const Scene& scene);
 std::unique_ptr<Scene> makeScene(const SimParams& params);
 

@@ -40,13 +40,13 @@ double atan2Rate(double u, double du, double w, double dw) {
 
 }  // namespace
 
-Vec3 TrajectoryPoint::specificForce() const {
-  return q_w_b.conjugate() * (a_w_b + Vec3(0.0, 0.0, kGravityMps2));
+Vec3 TrajectoryPoint::specificForce(double gravity_mps2) const {
+  return q_w_b.conjugate() * (a_w_b + Vec3(0.0, 0.0, gravity_mps2));
 }
 
 Trajectory::Trajectory(std::vector<Waypoint> waypoints, const VibrationParams& vibration,
-                       uint64_t seed)
-    : waypoints_(std::move(waypoints)), vibration_(vibration) {
+                       double gravity_mps2, uint64_t seed)
+    : waypoints_(std::move(waypoints)), vibration_(vibration), gravity_mps2_(gravity_mps2) {
   if (waypoints_.size() < 2) throw std::invalid_argument("a trajectory needs two waypoints");
   for (size_t i = 1; i < waypoints_.size(); ++i) {
     if (!(waypoints_[i].t_s > waypoints_[i - 1].t_s)) {
@@ -139,7 +139,7 @@ TrajectoryPoint Trajectory::evaluate(double t_s) const {
   const double a_fwd = c * ax + s * ay, a_lat = -s * ax + c * ay;
   const double da_fwd = c * jerk[0] + s * jerk[1] + dpsi * a_lat;
   const double da_lat = -s * jerk[0] + c * jerk[1] - dpsi * a_fwd;
-  const double f_up = axis[2][2] + kGravityMps2, df_up = jerk[2];
+  const double f_up = axis[2][2] + gravity_mps2_, df_up = jerk[2];
   const double pitch = std::atan2(a_fwd, f_up);
   const double dpitch = atan2Rate(a_fwd, da_fwd, f_up, df_up);
   const double w_len = std::hypot(a_fwd, f_up);

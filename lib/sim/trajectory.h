@@ -11,9 +11,6 @@
 
 namespace hvio::sim {
 
-// Gravity of the simulated world (ENU, z up).
-constexpr double kGravityMps2 = 9.81;
-
 struct Waypoint {
   double t_s = 0.0;
   Vec3 p_w_b = Vec3::Zero();  // body (IMU) position
@@ -36,21 +33,24 @@ struct TrajectoryPoint {
   Quat q_w_b = Quat::Identity();
   Vec3 w_b_radps = Vec3::Zero();  // angular rate of the body in the body frame
 
-  // What an ideal IMU at the body origin measures: R_w_b^T (a - g).
-  Vec3 specificForce() const;
+  // What an ideal IMU at the body origin measures: R_w_b^T (a - g), g = (0, 0, -gravity).
+  Vec3 specificForce(double gravity_mps2) const;
 };
 
 class Trajectory {
  public:
   // waypoints: at least two, strictly increasing times. A waypoint repeating its neighbour's
   // value on an axis, or an extremum of that axis, has zero velocity on it; elsewhere the
-  // velocity is the central difference of the neighbours (Catmull-Rom). seed sets the vibration
+  // velocity is the central difference of the neighbours (Catmull-Rom). gravity_mps2: the
+  // world's gravity, which the thrust (and so the tilt) counters. seed sets the vibration
   // phases. Throws std::invalid_argument on bad waypoints.
-  Trajectory(std::vector<Waypoint> waypoints, const VibrationParams& vibration, uint64_t seed);
+  Trajectory(std::vector<Waypoint> waypoints, const VibrationParams& vibration, double gravity_mps2,
+             uint64_t seed);
 
   // t_s from the start of the trajectory; beyond the last waypoint the rig holds it.
   TrajectoryPoint evaluate(double t_s) const;
 
+  double gravityMps2() const { return gravity_mps2_; }
   double endTime() const { return waypoints_.back().t_s; }
   // First instant the rig leaves its initial waypoint.
   double liftOffTime() const { return lift_off_s_; }
@@ -66,6 +66,7 @@ class Trajectory {
   std::vector<Waypoint> waypoints_;
   Channel channels_[4];  // east, north, up, yaw
   VibrationParams vibration_;
+  double gravity_mps2_ = 0.0;
   std::vector<double> phases_;  // per (axis, frequency): 3 position + 3 angle axes
   double lift_off_s_ = 0.0;
 };

@@ -23,6 +23,7 @@ struct SimImu {
   std::vector<ImuBias> bias;                // true bias at each sample
   ImuCalibration noise;
   double lift_off_s = 0.0;
+  double gravity_mps2 = 0.0;  // the simulated world's
 };
 
 SimImu simulateImu(bool noise, double duration_s) {
@@ -32,10 +33,11 @@ SimImu simulateImu(bool noise, double duration_s) {
   params.imu.noise = noise;
   const std::unique_ptr<sim::Scene> scene = sim::makeScene(params);
   const sim::Trajectory trajectory = sim::makeTrajectory(params, *scene);
-  sim::ImuSimulator imu(params.imu, params.seed);
+  sim::ImuSimulator imu(params.imu, trajectory.gravityMps2(), params.seed);
   SimImu out;
   out.noise = sim::makeCalibration(params).imu;
   out.lift_off_s = trajectory.liftOffTime();
+  out.gravity_mps2 = trajectory.gravityMps2();
   const int64_t t0_ns = secondsToNs(params.start_time_s);
   const int64_t period_ns = std::llround(1e9 / params.imu.rate_hz);
   for (int64_t k = 0; k * period_ns <= secondsToNs(duration_s); ++k) {
@@ -56,7 +58,7 @@ struct DeltaErrors {
 
 // Pre-integrations of interval_s from first_s on, at the true bias of their first sample.
 DeltaErrors deltaErrors(const SimImu& d, double first_s, double interval_s, int count) {
-  const Vec3 g_w(0, 0, -sim::kGravityMps2);
+  const Vec3 g_w(0, 0, -d.gravity_mps2);
   const size_t step = static_cast<size_t>(std::lround(interval_s * d.noise.rate_hz));
   DeltaErrors out;
   for (int n = 0; n < count; ++n) {

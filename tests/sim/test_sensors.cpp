@@ -9,6 +9,8 @@
 namespace hvio::sim {
 namespace {
 
+constexpr double kTestGravityMps2 = 9.79;  // any: the simulator takes gravity as a parameter
+
 TrajectoryPoint movingTruth(double t) {
   TrajectoryPoint p;
   p.p_w_b = Vec3(35.0 * t, -12.0 * t, 3.0 + 20.0 * t);
@@ -63,7 +65,7 @@ TEST(Rtk, NoiseHasTheStatedStandardDeviations) {
 TEST(Imu, DiscreteNoiseIsTheDensityTimesSqrtRateAndBiasesWalk) {
   ImuParams params;
   params.rate_hz = 400.0;
-  ImuSimulator imu(params, 9);
+  ImuSimulator imu(params, kTestGravityMps2, 9);
   TrajectoryPoint still;
   const int n = 40000;
   Vec3 gyro_sq = Vec3::Zero(), accel_sq = Vec3::Zero();
@@ -72,7 +74,7 @@ TEST(Imu, DiscreteNoiseIsTheDensityTimesSqrtRateAndBiasesWalk) {
     const Vec3 bias_g = imu.gyroBias(), bias_a = imu.accelBias();
     const ImuSample s = imu.measure(i, still);
     gyro_sq += (s.w_b_radps - bias_g).cwiseAbs2();
-    accel_sq += (s.a_b_mps2 - bias_a - Vec3(0, 0, kGravityMps2)).cwiseAbs2();
+    accel_sq += (s.a_b_mps2 - bias_a - Vec3(0, 0, kTestGravityMps2)).cwiseAbs2();
     step_sq += (imu.gyroBias() - bias_g).cwiseAbs2();
   }
   // sigma_d = density * sqrt(rate) for the white noise, random_walk / sqrt(rate) per step of
@@ -91,12 +93,13 @@ TEST(Imu, DiscreteNoiseIsTheDensityTimesSqrtRateAndBiasesWalk) {
 TEST(Imu, NoiseFreeMeasuresTruthPlusConstantInitialBias) {
   ImuParams params;
   params.noise = false;
-  ImuSimulator imu(params, 1);
+  ImuSimulator imu(params, kTestGravityMps2, 1);
   const TrajectoryPoint truth = movingTruth(1.3);
   for (int i = 0; i < 3; ++i) {
     const ImuSample s = imu.measure(i, truth);
     EXPECT_LT((s.w_b_radps - truth.w_b_radps - params.gyro_bias0_radps).norm(), 1e-15);
-    EXPECT_LT((s.a_b_mps2 - truth.specificForce() - params.accel_bias0_mps2).norm(), 1e-12);
+    EXPECT_LT((s.a_b_mps2 - truth.specificForce(kTestGravityMps2) - params.accel_bias0_mps2).norm(),
+              1e-12);
   }
   EXPECT_GT(params.gyro_bias0_radps.norm(), 0.0);
   EXPECT_GT(params.accel_bias0_mps2.norm(), 0.0);
