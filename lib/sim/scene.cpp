@@ -16,17 +16,52 @@ double boxCoverage(double x, double y, double cx, double cy, double half_x, doub
 }
 
 // Texture layers shared by all scenes: coarse patches (0.12 m texels, 246 m period), mid-scale
-// stains (1.6 cm, 33 m) and fine grain (0.5 mm, 1 m: finer than the defocus blur of the resting
-// camera); rotated differently so that their periods never line up.
+// stains (1.6 cm) and fine grain (0.5 mm: finer than the defocus blur of the resting camera).
+// One periodic texture per scale would repeat visibly: a fine grain of 1 m period spans the
+// 1.6-16 m image of a 1-10 m hover up to 16 times. So the mid and fine scales are each two
+// textures of incommensurate texel sizes (ratio 1.3247, the plastic number) and rotations,
+// mixed as cos(phi) a + sin(phi) b with a phase phi that varies on the scale of the period
+// of a (mid: the coarse layer, fine: the mixed mid layer). The mix keeps the variance and the
+// spectrum of a single layer, but a patch and its copy one period of a away see unrelated
+// phases: the sum does not repeat within the coarse period.
 struct Layers {
-  MipTexture coarse, mid, fine;
+  struct Values {
+    double coarse, mid, fine;
+  };
+  MipTexture coarse, mid_a, mid_b, fine_a, fine_b;
   Layers(const SceneParams& params, uint64_t seed, double fine_min_wavelength,
          double fine_max_wavelength) {
     const int n = params.texture_size;
     coarse = MipTexture(spectralNoise(n, seed + 1, 3.0, n / 4.0, 0.8), 0.12, 0.31, Vec2(17, 5));
-    mid = MipTexture(spectralNoise(n, seed + 2, 2.0, 64.0, 0.6), 0.016, -0.57, Vec2(3.1, 7.7));
-    fine = MipTexture(spectralNoise(n, seed + 3, fine_min_wavelength, fine_max_wavelength, 0.5),
-                      0.0005, 1.13, Vec2(0.37, 0.81));
+    mid_a = MipTexture(spectralNoise(n, seed + 2, 2.0, 64.0, 0.6), 0.016, -0.57, Vec2(3.1, 7.7));
+    mid_b = MipTexture(spectralNoise(n, seed + 5, 2.0, 64.0, 0.6), 0.016 * kPlastic, 0.93,
+                       Vec2(11.3, 2.9));
+    fine_a = MipTexture(spectralNoise(n, seed + 3, fine_min_wavelength, fine_max_wavelength, 0.5),
+                        0.0005, 1.13, Vec2(0.37, 0.81));
+    fine_b = MipTexture(spectralNoise(n, seed + 6, fine_min_wavelength, fine_max_wavelength, 0.5),
+                        0.0005 * kPlastic, -0.21, Vec2(0.59, 0.23));
+  }
+
+  Values sample(double x, double y, double log2_footprint_m) const {
+    Values v;
+    v.coarse = coarse.sampleLog2(x, y, log2_footprint_m);
+    v.mid = mix(mid_a, mid_b, v.coarse, x, y, log2_footprint_m);
+    v.fine = mix(fine_a, fine_b, v.mid, x, y, log2_footprint_m);
+    return v;
+  }
+
+ private:
+  static constexpr double kPlastic = 1.324717957244746;
+
+  // cos(phi) a + sin(phi) b with phi = 2 atan(1.6 m) for the unit-variance modulator m, in the
+  // rational form (no trigonometry: rendering calls this twice per sample). The scale 1.6
+  // makes the weight of a average zero over m ~ N(0, 1) (that of b is odd in m), so where the
+  // modulator has decorrelated, one period of a or b away, the weights are uncorrelated.
+  static double mix(const MipTexture& a, const MipTexture& b, double modulator, double x, double y,
+                    double log2_footprint_m) {
+    const double t = 1.6 * modulator, inv = 1.0 / (1.0 + t * t);
+    return (1.0 - t * t) * inv * a.sampleLog2(x, y, log2_footprint_m) +
+           2.0 * t * inv * b.sampleLog2(x, y, log2_footprint_m);
   }
 };
 
@@ -35,18 +70,15 @@ class HelipadScene : public Scene {
   HelipadScene(const SceneParams& params, uint64_t seed) : layers_(params, seed, 2.0, 96.0) {}
 
   double albedo(double x, double y, double fp) const override {
-    const double lfp = std::log2(fp);
-    const double fine = layers_.fine.sampleLog2(x, y, lfp);
-    const double mid = layers_.mid.sampleLog2(x, y, lfp);
-    const double coarse = layers_.coarse.sampleLog2(x, y, lfp);
+    const Layers::Values t = layers_.sample(x, y, std::log2(fp));
     // Smooth concrete apron: little contrast at any scale (the paper's textureless area).
-    const double concrete = 0.55 + 0.015 * coarse + 0.012 * mid + 0.02 * fine;
-    const double field = 0.32 + 0.10 * coarse + 0.07 * mid + 0.06 * fine;
+    const double concrete = 0.55 + 0.015 * t.coarse + 0.012 * t.mid + 0.02 * t.fine;
+    const double field = 0.32 + 0.10 * t.coarse + 0.07 * t.mid + 0.06 * t.fine;
     const double on_apron = edgeCoverage(kApronHalfM - std::max(std::abs(x), std::abs(y)), fp);
     double value = field + on_apron * (concrete - field);
     if (on_apron > 0.0) {
       const double paint = paintCoverage(x, y, fp);
-      value += paint * (0.82 * (1.0 + 0.03 * fine) - value);
+      value += paint * (0.82 * (1.0 + 0.03 * t.fine) - value);
     }
     double target = 0.0;
     const double coverage = targetCoverage(x, y, fp, &target);
@@ -82,10 +114,8 @@ class AsphaltScene : public Scene {
 
   double albedo(double x, double y, double fp) const override {
     // Sand and aggregate stones (1-8 mm) in dark binder, patches and repairs at larger scales.
-    const double lfp = std::log2(fp);
-    const double value = 0.28 + 0.05 * layers_.coarse.sampleLog2(x, y, lfp) +
-                         0.035 * layers_.mid.sampleLog2(x, y, lfp) +
-                         0.08 * layers_.fine.sampleLog2(x, y, lfp);
+    const Layers::Values t = layers_.sample(x, y, std::log2(fp));
+    const double value = 0.28 + 0.05 * t.coarse + 0.035 * t.mid + 0.08 * t.fine;
     // Dashed centre line along north at x = 1.5 m: 3 m dashes every 6 m.
     const double dash_y = y - 6.0 * std::floor(y / 6.0);
     const double line = edgeCoverage(0.075 - std::abs(x - 1.5), fp) *
@@ -161,9 +191,8 @@ class LawnScene : public Scene {
     const double lfp = std::log2(fp);
     const double h = height_.sampleLog2(x, y, lfp);
     // Lit blade tips are brighter than the shaded ground between them.
-    const double value = 0.3 + 0.05 * layers_.coarse.sampleLog2(x, y, lfp) +
-                         0.05 * layers_.mid.sampleLog2(x, y, lfp) +
-                         0.09 * std::tanh(2.0 * layers_.fine.sampleLog2(x, y, lfp)) +
+    const Layers::Values t = layers_.sample(x, y, lfp);
+    const double value = 0.3 + 0.05 * t.coarse + 0.05 * t.mid + 0.09 * std::tanh(2.0 * t.fine) +
                          0.6 * (h - kMeanHeightM);
     double target = 0.0;
     const double coverage = targetCoverage(x, y, fp, &target);

@@ -1,11 +1,14 @@
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "sim/renderer.h"
+#include "sim/scene.h"
 #include "sim/simulate.h"
 #include "sim/texture.h"
 #include "sim_fixture.h"
@@ -41,6 +44,80 @@ TEST(Texture, MipSamplingAveragesOverTheFootprint) {
   EXPECT_NEAR(tex.sample(0.035, 0.045, 0.001), img(4, 3), 1e-6);  // texel centre, magnified
   EXPECT_NEAR(tex.sample(0.035, 0.045, 0.04), 0.5, 1e-6);         // footprint of 4 texels
   EXPECT_NEAR(tex.sample(0.3, 0.2, 10.0), 0.5, 1e-6);             // beyond the top level
+}
+
+// Albedo differences between neighbours 2.5 mm apart (both directions) on the 1 m x 1 m patch
+// with corner p, with a 2.5 mm footprint (the resolution of a 640 px image 1 m above the
+// ground, where the fine grain matters). Differences keep the fine and mid scales whose
+// repetition would show and drop the coarse layer's trend across the patch, which two
+// unrelated patches can share by chance.
+std::vector<double> patchDetail(const Scene& scene, const Vec2& p) {
+  constexpr int kN = 400;
+  constexpr double kStepM = 1.0 / kN;
+  cv::Mat1d albedo(kN + 1, kN + 1);
+  for (int i = 0; i <= kN; ++i) {
+    for (int j = 0; j <= kN; ++j)
+      albedo(i, j) = scene.albedo(p.x() + i * kStepM, p.y() + j * kStepM, kStepM);
+  }
+  std::vector<double> detail;
+  for (int i = 0; i < kN; ++i) {
+    for (int j = 0; j < kN; ++j) {
+      detail.push_back(albedo(i + 1, j) - albedo(i, j));
+      detail.push_back(albedo(i, j + 1) - albedo(i, j));
+    }
+  }
+  return detail;
+}
+
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = static_cast<double>(a.size());
+  double sa = 0.0, sb = 0.0, saa = 0.0, sbb = 0.0, sab = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    sa += a[k];
+    sb += b[k];
+    saa += a[k] * a[k];
+    sbb += b[k] * b[k];
+    sab += a[k] * b[k];
+  }
+  return (sab - sa * sb / n) / std::sqrt((saa - sa * sa / n) * (sbb - sb * sb / n));
+}
+
+TEST(Scene, TexturesDoNotRepeatWithinTheLargestFootprint) {
+  // Periods of the single texture layers at the default texture size (2048 texels): fine
+  // 0.5 mm (and 0.5 mm * 1.3247) at 1.13 (-0.21) rad, mid 1.6 cm (and * 1.3247) at -0.57
+  // (0.93) rad. Each alone would repeat the albedo exactly after a period along its axes.
+  struct Period {
+    double period_m, rotation_rad;
+    std::vector<int> multiples;
+  };
+  const double plastic = 1.324717957244746;
+  const std::vector<Period> periods = {{0.0005 * 2048, 1.13, {1, 2, 4, 8, 16}},
+                                       {0.0005 * plastic * 2048, -0.21, {1, 2, 4, 8, 12}},
+                                       {0.016 * 2048, -0.57, {1, 2, 3}},
+                                       {0.016 * plastic * 2048, 0.93, {1, 2}}};
+  for (const SceneType type : {SceneType::kHelipad, SceneType::kAsphalt}) {
+    const std::unique_ptr<Scene> scene = Scene::create(type, SceneParams{}, 1);
+    // Off the apron, markings and targets; every shift below keeps x >= 30 m.
+    const Vec2 p(30.0, 30.0);
+    const std::vector<double> reference = patchDetail(*scene, p);
+    // The measure sees the texture: a fifth of a sample step away (0.5 mm) the detail is
+    // still mostly the same (0.68-0.79 at 1 mm).
+    EXPECT_GT(correlation(reference, patchDetail(*scene, p + Vec2(0.0005, 0.0))), 0.5);
+    for (const Period& period : periods) {
+      const double c = std::cos(period.rotation_rad), s = std::sin(period.rotation_rad);
+      for (const Vec2& axis : {Vec2(c, s), Vec2(-s, c)}) {
+        const Vec2 forward = axis.x() >= 0.0 ? axis : Vec2(-axis);
+        for (const int k : period.multiples) {
+          const Vec2 shift = k * period.period_m * forward;
+          // 160000 samples of a texture with ~1 cm correlation length: about 1e4 independent
+          // ones, so unrelated patches correlate within +-0.01 (1 sigma); the single fine
+          // layer before the mix correlated 0.84 (helipad) and 0.95 (asphalt) at its period.
+          EXPECT_LT(std::abs(correlation(reference, patchDetail(*scene, p + shift))), 0.1)
+              << static_cast<int>(type) << " shift " << shift.transpose();
+        }
+      }
+    }
+  }
 }
 
 struct RenderSetup {
