@@ -1,0 +1,52 @@
+#include "imu/imu_buffer.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "imu/propagation.h"
+
+namespace hvio::imu {
+
+void ImuBuffer::add(const ImuSample& sample) {
+  if (!samples_.empty() && sample.t_ns <= samples_.back().t_ns) {
+    throw std::invalid_argument("ImuBuffer::add: IMU samples must be in increasing time");
+  }
+  samples_.push_back(sample);
+}
+
+bool ImuBuffer::covers(int64_t t0_ns, int64_t t1_ns) const {
+  return !samples_.empty() && t0_ns >= firstTimeNs() && t1_ns <= lastTimeNs() && t0_ns <= t1_ns;
+}
+
+size_t ImuBuffer::indexAtOrBefore(int64_t t_ns) const {
+  const auto after = std::upper_bound(samples_.begin(), samples_.end(), t_ns,
+                                      [](int64_t t, const ImuSample& s) { return t < s.t_ns; });
+  return static_cast<size_t>(after - samples_.begin()) - 1;
+}
+
+ImuSample ImuBuffer::at(int64_t t_ns) const {
+  if (!covers(t_ns, t_ns)) throw std::invalid_argument("ImuBuffer::at: time outside the buffer");
+  const size_t k = indexAtOrBefore(t_ns);
+  if (samples_[k].t_ns == t_ns || k + 1 == samples_.size()) return samples_[k];
+  return interpolateImu(samples_[k], samples_[k + 1], t_ns);
+}
+
+Preintegration ImuBuffer::integrate(int64_t t0_ns, int64_t t1_ns, const ImuBias& bias,
+                                    const ImuCalibration& noise) const {
+  if (t0_ns >= t1_ns || !covers(t0_ns, t1_ns)) {
+    throw std::invalid_argument("ImuBuffer::integrate: interval empty or outside the buffer");
+  }
+  Preintegration preintegration(at(t0_ns), bias, noise);
+  for (size_t k = indexAtOrBefore(t0_ns) + 1; k < samples_.size() && samples_[k].t_ns < t1_ns;
+       ++k) {
+    preintegration.add(samples_[k]);
+  }
+  preintegration.add(at(t1_ns));
+  return preintegration;
+}
+
+void ImuBuffer::dropBefore(int64_t t_ns) {
+  while (samples_.size() > 1 && samples_[1].t_ns <= t_ns) samples_.pop_front();
+}
+
+}  // namespace hvio::imu

@@ -1,0 +1,39 @@
+// Visual-inertial initialization on a window of consecutive keyframes taken once the body has
+// reached estimator.init.start_height_m (paper III.C, Fig. 2 orange): the paper's homography
+// initializer (III.B-E) or the VINS-Fusion-like stereo PnP baseline. Both keep the world frame
+// of the IMU-only phase (gravity -z, origin and yaw from the static alignment): the first frame
+// of the window keeps its IMU-only pose and every other pose is expressed relative to it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/calibration.h"
+#include "imu/preintegration.h"
+#include "init/init_params.h"
+#include "init/window_frame.h"
+
+namespace hvio::init {
+
+struct InitResult {
+  bool success = false;
+  std::string failure;  // why not (for the log); empty on success
+
+  // On success: one state per window frame (same order and t_ns), biases included, in the world
+  // frame of the IMU-only phase.
+  std::vector<NavState> states;
+  imu::ImuBias bias;  // calibrated biases (gyroscope from the visual rotations)
+
+  // Diagnostics for run.json "init".
+  std::string chosen_solution;  // e.g. the decomposition index picked by eq. 5; "pnp" for PnP
+  double scale = 0.0;           // eq. 8 (homography); 1 for PnP (stereo is metric)
+  int homography_inliers = 0;   // summed over the keyframe pairs
+  std::vector<double> homography_indicator;  // eq. 21 of every inlier, normalized units
+};
+
+// Dispatches on params.method. `window`: consecutive keyframes, oldest first, at least two, each
+// after the first with imu_from_previous set. g_w: world gravity (0, 0, -g).
+InitResult initialize(const InitParams& params, const std::vector<WindowFrame>& window,
+                      const Calibration& calibration, const Vec3& g_w);
+
+}  // namespace hvio::init

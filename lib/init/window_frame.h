@@ -1,0 +1,27 @@
+// One stereo frame as the initializer and the sliding-window back end see it: the front end's
+// observations, the current state estimate and the IMU between it and the previous frame of the
+// window.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "core/measurements.h"
+#include "frontend/frame_features.h"
+#include "imu/preintegration.h"
+
+namespace hvio::init {
+
+struct WindowFrame {
+  int64_t t_ns = 0;
+  frontend::FrameFeatures features;
+  // The estimate at t_ns: IMU-only dead reckoning before initialization (paper Fig. 2, green),
+  // then the initializer's and the back end's. Its biases are the current bias estimate.
+  NavState state;
+  // Raw gyroscope rate at t_ns (interpolated), for the motion field (paper eq. 13, 18).
+  Vec3 w_b_radps = Vec3::Zero();
+  // Pre-integrated IMU from the previous frame of the window to this one; null for the first.
+  std::shared_ptr<imu::Preintegration> imu_from_previous;
+};
+
+}  // namespace hvio::init
