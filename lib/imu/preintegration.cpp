@@ -127,4 +127,17 @@ bool needsRepropagation(const Preintegration& preintegration, const ImuBias& bia
          (bias.accel_mps2 - b0.accel_mps2).norm() > params.repropagate_accel_bias_mps2;
 }
 
+NavState predictState(const NavState& start, const Preintegration& preintegration,
+                      const Vec3& g_w) {
+  const PreintegratedDeltas d =
+      preintegration.corrected({start.bias_gyro_radps, start.bias_accel_mps2});
+  const double dt = preintegration.dtSeconds();
+  NavState end = start;
+  end.t_ns = preintegration.tEndNs();
+  end.p_w_b = start.p_w_b + start.v_w_b * dt + 0.5 * g_w * dt * dt + start.q_w_b * d.p_i_j;
+  end.v_w_b = start.v_w_b + g_w * dt + start.q_w_b * d.v_i_j;
+  end.q_w_b = (start.q_w_b * d.q_i_j).normalized();
+  return end;
+}
+
 }  // namespace hvio::imu

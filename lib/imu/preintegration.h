@@ -86,4 +86,8 @@ class Preintegration {
 bool needsRepropagation(const Preintegration& preintegration, const ImuBias& bias,
                         const ImuParams& params);
 
+// The state at preintegration.tEndNs() from `start` at its start, with the deltas corrected to
+// start's biases (Forster 2017 eq. 33); the biases are carried over. g_w: world gravity.
+NavState predictState(const NavState& start, const Preintegration& preintegration, const Vec3& g_w);
+
 }  // namespace hvio::imu

@@ -55,6 +55,31 @@ TEST(Preintegration, DeltasMatchTheTruth) {
   EXPECT_LT((p.deltaP() - dp_true).norm(), 1e-5);
 }
 
+TEST(Preintegration, PredictStateFollowsTheTruth) {
+  const test::AnalyticTrajectory traj;
+  const double t_i = 1.0;
+  const double t_j = 1.5;
+  // A bias in the samples and the same bias in the start state: the prediction must remove it
+  // through the first-order correction (the deltas are linearized at zero bias).
+  const ImuBias bias{Vec3(0.003, -0.002, 0.001), Vec3(0.02, -0.01, 0.03)};
+  std::vector<ImuSample> samples = traj.samples(t_i, t_j, kRateHz, kT0Ns);
+  for (ImuSample& s : samples) {
+    s.w_b_radps += bias.gyro_radps;
+    s.a_b_mps2 += bias.accel_mps2;
+  }
+  NavState start = traj.state(t_i, kT0Ns);
+  start.bias_gyro_radps = bias.gyro_radps;
+  start.bias_accel_mps2 = bias.accel_mps2;
+  const NavState end = predictState(start, integrate(samples, ImuBias()), traj.gravity());
+  EXPECT_EQ(end.t_ns, samples.back().t_ns);
+  EXPECT_TRUE(end.bias_accel_mps2.isApprox(bias.accel_mps2));
+  // Mid-point error as above (1e-5) plus the second-order remainder of the bias correction
+  // (|J_bg| * |dbg|^2 ~ 1e-5 m over 0.5 s): bounds 1e-4.
+  EXPECT_LT(logQuat(traj.attitude(t_j).conjugate() * end.q_w_b).norm(), 1e-4);
+  EXPECT_LT((end.v_w_b - traj.velocity(t_j)).norm(), 1e-4);
+  EXPECT_LT((end.p_w_b - traj.position(t_j)).norm(), 1e-4);
+}
+
 TEST(Preintegration, BiasJacobiansMatchNumericDifferentiation) {
   const test::AnalyticTrajectory traj;
   const std::vector<ImuSample> samples = traj.samples(0.3, 0.8, kRateHz, kT0Ns);
