@@ -12,7 +12,7 @@ PixelDeviationParams loadPixelDeviationParams(const ConfigSection& section) {
       "mode", {{"dynamic", PixelDeviationMode::kDynamic}, {"fixed", PixelDeviationMode::kFixed}},
       &p.mode);
   section.get("fixed_px", &p.fixed_px);
-  if (!(p.fixed_px > 0.0)) throw section.error("fixed_px", "must be > 0");
+  section.require("fixed_px", p.fixed_px > 0.0, "must be > 0");
   return p;
 }
 

@@ -12,8 +12,8 @@ InitParams loadInitParams(const ConfigSection& section) {
       "method", {{"homography", InitMethod::kHomography}, {"pnp", InitMethod::kPnp}}, &p.method);
   section.get("start_height_m", &p.start_height_m);
   section.get("min_features", &p.min_features);
-  if (!(p.start_height_m >= 0.0)) throw section.error("start_height_m", "must be >= 0");
-  if (p.min_features < 0) throw section.error("min_features", "must be >= 0");
+  section.require("start_height_m", p.start_height_m >= 0.0, "must be >= 0");
+  section.require("min_features", p.min_features >= 0, "must be >= 0");
   return p;
 }
 

@@ -67,6 +67,8 @@ class ConfigSection {
   std::string keyPath(const std::string& key) const;
   // InputError for key of this section with the file and line that set it.
   InputError error(const std::string& key, const std::string& what) const;
+  // Validation of a value read from key: throws error(key, what) unless ok.
+  void require(const std::string& key, bool ok, const std::string& what) const;
 
  private:
   friend class Config;
