@@ -35,11 +35,6 @@ Json optionalVecJson(const std::optional<Vec3>& v, const char* a, const char* b,
   return v ? vecJson(*v, a, b, c) : Json();
 }
 
-template <typename T>
-Json optionalJson(const std::optional<T>& v) {
-  return v ? Json(*v) : Json();
-}
-
 void writeVec(std::ostream& out, const std::optional<Vec3>& v) {
   for (int i = 0; i < 3; ++i) {
     out << ',';
@@ -173,16 +168,16 @@ void writeMetricsJson(const std::string& path, const Metrics& m, const ReportCon
   }
   l["t_start"] = lt.t_start_s;
   l["t_end"] = lt.t_end_s;
-  j["initialized"] = optionalJson(m.initialized);
+  j["initialized"] = Json(m.initialized);
   j["init_time_s"] = m.init_time_s;
-  j["init_method"] = optionalJson(m.init_method);
+  j["init_method"] = Json(m.init_method);
   j["real_time_factor"] = m.real_time_factor;
 
   Json& ref = j["reference"];
   ref["positions"] = c.reference;
   ref["attitude_velocity"] = c.attitude_reference.empty() ? Json() : Json(c.attitude_reference);
-  ref["rtk_rows"] = optionalJson(c.rtk_rows);
-  ref["rtk_rows_skipped_not_fixed"] = optionalJson(c.rtk_rows_not_fixed);
+  ref["rtk_rows"] = Json(c.rtk_rows);
+  ref["rtk_rows_skipped_not_fixed"] = Json(c.rtk_rows_not_fixed);
   ref["origin"] = optionalVecJson(c.origin_lla, "latitude_deg", "longitude_deg", "altitude_m");
   ref["lever_arm_b_m"] = vecJson(c.p_b_point, "x", "y", "z");
   ref["format"] = c.reference_format;

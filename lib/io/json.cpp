@@ -47,9 +47,6 @@ Json::Json(size_t v) : kind_(Kind::kInteger), integer_(static_cast<int64_t>(v)) 
 Json::Json(bool v) : kind_(Kind::kBool), bool_(v) {}
 Json::Json(const char* v) : kind_(Kind::kString), string_(v) {}
 Json::Json(std::string v) : kind_(Kind::kString), string_(std::move(v)) {}
-Json::Json(std::optional<double> v) {
-  if (v) *this = Json(*v);
-}
 
 Json Json::object() {
   Json j;

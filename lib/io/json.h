@@ -15,15 +15,17 @@ namespace hvio {
 
 class Json {
  public:
-  Json() = default;               // null
-  Json(double v);                 // NOLINT(google-explicit-constructor): values convert implicitly
-  Json(int v);                    // NOLINT(google-explicit-constructor)
-  Json(int64_t v);                // NOLINT(google-explicit-constructor)
-  Json(size_t v);                 // NOLINT(google-explicit-constructor)
-  Json(bool v);                   // NOLINT(google-explicit-constructor)
-  Json(const char* v);            // NOLINT(google-explicit-constructor)
-  Json(std::string v);            // NOLINT(google-explicit-constructor)
-  Json(std::optional<double> v);  // NOLINT(google-explicit-constructor): nullopt is null
+  Json() = default;     // null
+  Json(double v);       // NOLINT(google-explicit-constructor): values convert implicitly
+  Json(int v);          // NOLINT(google-explicit-constructor)
+  Json(int64_t v);      // NOLINT(google-explicit-constructor)
+  Json(size_t v);       // NOLINT(google-explicit-constructor)
+  Json(bool v);         // NOLINT(google-explicit-constructor)
+  Json(const char* v);  // NOLINT(google-explicit-constructor)
+  Json(std::string v);  // NOLINT(google-explicit-constructor)
+  template <typename T>
+  Json(const std::optional<T>& v)  // NOLINT(google-explicit-constructor): nullopt is null
+      : Json(v ? Json(*v) : Json()) {}
 
   static Json object();
   static Json array();
