@@ -9,6 +9,7 @@ EstimatorParams loadEstimatorParams(const Config& config) {
   p.imu = imu::loadImuParams(estimator.child("imu"));
   p.init = init::loadInitParams(estimator.child("init"));
   p.pixel_deviation = backend::loadPixelDeviationParams(estimator.child("pixel_deviation"));
+  p.backend = backend::loadBackendParams(estimator.child("backend"));
   return p;
 }
 

@@ -2,6 +2,7 @@
 // per module.
 #pragma once
 
+#include "backend/backend_params.h"
 #include "backend/pixel_deviation_params.h"
 #include "frontend/frontend_params.h"
 #include "imu/imu_params.h"
@@ -15,9 +16,10 @@ struct EstimatorParams {
   imu::ImuParams imu;
   init::InitParams init;
   backend::PixelDeviationParams pixel_deviation;
+  backend::BackendParams backend;
 };
 
-// Reads estimator.{frontend,imu,init,pixel_deviation}.*; throws InputError on a bad value.
+// Reads estimator.{frontend,imu,init,pixel_deviation,backend}.*; throws InputError on a bad value.
 // Unknown keys are reported by the caller's Config::checkAllKeysUsed().
 EstimatorParams loadEstimatorParams(const Config& config);
 

@@ -1,18 +1,40 @@
 #include "estimator/pipeline.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <variant>
 
+#include <spdlog/spdlog.h>
+
+#include "core/time.h"
 #include "estimator/stage_timer.h"
+#include "init/initializer.h"
 
 namespace hvio::estimator {
 
+namespace {
+
+imu::ImuBias biasOf(const NavState& state) {
+  return {state.bias_gyro_radps, state.bias_accel_mps2};
+}
+
+}  // namespace
+
 Pipeline::Pipeline(const EstimatorParams& params, const Calibration& calibration)
-    : params_(params), tracker_(params.frontend, calibration), imu_only_(params.imu) {}
+    : params_(params),
+      calibration_(calibration),
+      g_w_(0, 0, -params.imu.gravity_mps2),
+      tracker_(params.frontend, calibration),
+      imu_only_(params.imu) {
+  record_.init.method = init::initMethodName(params.init.method);
+}
 
 void Pipeline::process(const Measurement& measurement) {
   const int64_t t_ns = measurementTime(measurement);
-  if (!record_.t_first_ns) record_.t_first_ns = t_ns;
+  if (!record_.t_first_ns) {
+    record_.t_first_ns = t_ns;
+    record_.phases.push_back({"imu_only", t_ns, t_ns});
+  }
   record_.t_last_ns = t_ns;
   if (const auto* imu = std::get_if<ImuSample>(&measurement)) {
     onImu(*imu);
@@ -24,44 +46,177 @@ void Pipeline::process(const Measurement& measurement) {
 }
 
 void Pipeline::onImu(const ImuSample& sample) {
-  ScopedStageTimer timer(&record_.timing_ms, "imu");
-  ++record_.counts.imu_samples;
-  imu_only_.addImu(sample);
-  collectStates();
+  {
+    ScopedStageTimer timer(&record_.timing_ms, "imu");
+    ++record_.counts.imu_samples;
+    imu_buffer_.add(sample);
+    imu_only_.addImu(sample);
+  }
+  processReadyFrames();
 }
 
 void Pipeline::onFrame(const StereoFrame& frame) {
   ++record_.counts.stereo_frames;
+  PendingFrame pending;
   {
     ScopedStageTimer timer(&record_.timing_ms, "frontend");
-    const frontend::FrameFeatures features = tracker_.process(frame);
-    record_.frame_stats.push_back({frame.t_ns, features.stats});
-    if (features.stats.keyframe) ++record_.counts.keyframes;
-    for (const frontend::FeatureObservation& f : features.features) {
+    pending.features = tracker_.process(frame);
+    const frontend::FrameStats& stats = pending.features.stats;
+    pending.stats_row = record_.frame_stats.size();
+    record_.frame_stats.push_back({frame.t_ns, stats, std::nullopt});
+    if (stats.keyframe) ++record_.counts.keyframes;
+    for (const frontend::FeatureObservation& f : pending.features.features) {
       max_feature_id_ = std::max(max_feature_id_, f.id);
     }
   }
-  ScopedStageTimer timer(&record_.timing_ms, "imu");
-  imu_only_.requestState(frame.t_ns);
-  collectStates();
+  pending_.push_back(std::move(pending));
+  {
+    ScopedStageTimer timer(&record_.timing_ms, "imu");
+    imu_only_.requestState(frame.t_ns);
+  }
+  processReadyFrames();
 }
 
-void Pipeline::collectStates() {
-  for (const NavState& s : imu_only_.takeStates()) record_.trajectory.push_back(s);
+void Pipeline::processReadyFrames() {
+  for (const NavState& state : imu_only_.takeStates()) {
+    if (pending_.empty()) throw std::logic_error("Pipeline: an IMU-only state without its frame");
+    PendingFrame frame = std::move(pending_.front());
+    pending_.pop_front();
+    processFrame(std::move(frame), state);
+  }
+}
+
+void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) {
+  const int64_t t_ns = frame.features.t_ns;
+  if (!imu_buffer_.covers(t_ns, t_ns)) {
+    // After the last IMU sample (end of data): nothing to integrate, hold the last state.
+    NavState held = record_.trajectory.empty() ? imu_only_state : record_.trajectory.back();
+    held.t_ns = t_ns;
+    record_.trajectory.push_back(held);
+    return;
+  }
+  if (stage_ == Stage::kVio) {
+    ScopedStageTimer timer(&record_.timing_ms, "backend");
+    record_.trajectory.push_back(backend_->addFrame(t_ns, frame.features, imu_buffer_));
+    record_.frame_stats[frame.stats_row].sigma_px = backend_->lastSolve().median_sigma_px;
+    imu_buffer_.dropBefore(backend_->oldestTimeNs());
+    return;
+  }
+  record_.trajectory.push_back(imu_only_state);
+  if (stage_ == Stage::kImuOnly && climbedToStart(imu_only_state, frame.features)) {
+    stage_ = Stage::kInitializing;
+    startPhase("initializing", t_ns);
+    spdlog::info("climbed {:.2f} m: initializing on the next {} keyframes",
+                 params_.init.start_height_m, params_.backend.window_size);
+  }
+  if (stage_ == Stage::kInitializing) {
+    if (init_window_.empty() || frame.features.stats.keyframe) {
+      addToInitWindow(frame.features, imu_only_state);
+    }
+    if (static_cast<int>(init_window_.size()) == params_.backend.window_size) tryInitialize();
+  }
+  imu_buffer_.dropBefore(init_window_.empty() ? t_ns : init_window_.front().t_ns);
+}
+
+bool Pipeline::climbedToStart(const NavState& state,
+                              const frontend::FrameFeatures& features) const {
+  const double height_m = state.p_w_b.z() - imu_only_.alignment()->state.p_w_b.z();
+  return height_m >= params_.init.start_height_m &&
+         static_cast<int>(features.features.size()) >= params_.init.min_features;
+}
+
+void Pipeline::addToInitWindow(const frontend::FrameFeatures& features, const NavState& state) {
+  init::WindowFrame frame;
+  frame.t_ns = features.t_ns;
+  frame.features = features;
+  frame.state = state;
+  frame.w_b_radps = imu_buffer_.at(frame.t_ns).w_b_radps;
+  if (!init_window_.empty()) {
+    frame.imu_from_previous = std::make_shared<imu::Preintegration>(imu_buffer_.integrate(
+        init_window_.back().t_ns, frame.t_ns, biasOf(state), calibration_.imu));
+  }
+  init_window_.push_back(std::move(frame));
+}
+
+void Pipeline::tryInitialize() {
+  init::InitResult result;
+  {
+    ScopedStageTimer timer(&record_.timing_ms, "init");
+    result = init::initialize(params_.init, init_window_, calibration_, g_w_);
+  }
+  InitRecord& init = record_.init;
+  ++init.attempts;
+  if (!result.success) {
+    spdlog::info("initialization attempt {} failed: {}", init.attempts, result.failure);
+    init.last_failure = result.failure;
+    init_window_.erase(init_window_.begin());
+    init_window_.front().imu_from_previous.reset();
+    return;
+  }
+  init.success = true;
+  init.t_ns = init_window_.back().t_ns;
+  init.window_t_start_ns = init_window_.front().t_ns;
+  init.window_t_end_ns = init_window_.back().t_ns;
+  init.chosen_solution = result.chosen_solution;
+  init.scale = result.scale;
+  init.homography_inliers = result.homography_inliers;
+  init.homography_indicator = result.homography_indicator;
+  spdlog::info("initialized ({}) after {} attempt(s), window {:.2f}-{:.2f} s", init.method,
+               init.attempts, nsToSeconds(*init.window_t_start_ns - *record_.t_first_ns),
+               nsToSeconds(*init.window_t_end_ns - *record_.t_first_ns));
+
+  applyInitialization(result.states);
+  for (size_t k = 0; k < init_window_.size(); ++k) {
+    init::WindowFrame& frame = init_window_[k];
+    frame.state = result.states[k];
+    if (k > 0) {
+      frame.imu_from_previous = std::make_shared<imu::Preintegration>(
+          imu_buffer_.integrate(init_window_[k - 1].t_ns, frame.t_ns,
+                                biasOf(init_window_[k - 1].state), calibration_.imu));
+    }
+  }
+  {
+    ScopedStageTimer timer(&record_.timing_ms, "backend");
+    backend_ = std::make_unique<backend::SlidingWindow>(params_.backend, params_.pixel_deviation,
+                                                        calibration_, g_w_);
+    backend_->initialize(std::move(init_window_));
+  }
+  init_window_.clear();
+  stage_ = Stage::kVio;
+  startPhase("vio", *init.t_ns);
+}
+
+void Pipeline::applyInitialization(const std::vector<NavState>& states) {
+  auto row =
+      std::lower_bound(record_.trajectory.begin(), record_.trajectory.end(), states.front().t_ns,
+                       [](const NavState& s, int64_t t_ns) { return s.t_ns < t_ns; });
+  size_t k = 0;
+  for (; row != record_.trajectory.end() && row->t_ns <= states.back().t_ns; ++row) {
+    while (k + 1 < states.size() && states[k + 1].t_ns <= row->t_ns) ++k;
+    if (row->t_ns == states[k].t_ns) {
+      *row = states[k];
+    } else {
+      const imu::Preintegration between =
+          imu_buffer_.integrate(states[k].t_ns, row->t_ns, biasOf(states[k]), calibration_.imu);
+      *row = imu::predictState(states[k], between, g_w_);
+    }
+  }
+}
+
+void Pipeline::startPhase(const char* name, int64_t t_ns) {
+  record_.phases.back().t_end_ns = t_ns;
+  record_.phases.push_back({name, t_ns, t_ns});
 }
 
 void Pipeline::finish() {
   {
     ScopedStageTimer timer(&record_.timing_ms, "imu");
     record_.counts.frames_without_later_imu = imu_only_.finish();
-    collectStates();
   }
+  processReadyFrames();
   record_.counts.features_detected = static_cast<size_t>(max_feature_id_ + 1);
   record_.alignment = imu_only_.alignment();
-  record_.phases.clear();
-  if (record_.t_first_ns) {
-    record_.phases.push_back({"imu_only", *record_.t_first_ns, *record_.t_last_ns});
-  }
+  if (!record_.phases.empty()) record_.phases.back().t_end_ns = *record_.t_last_ns;
 }
 
 }  // namespace hvio::estimator

@@ -1,14 +1,27 @@
-// The estimator pipeline: consumes the measurements of a DataSource in time order and fills a
-// RunRecord. Now: front end on every stereo frame and the IMU-only phase (static alignment,
-// dead reckoning) for the state at every frame. Initialization and the sliding-window back end
-// plug in here as further phases, fed by the same front-end output.
+// The estimator pipeline (paper Fig. 2): consumes the measurements of a DataSource in time order
+// and fills a RunRecord. Every stereo frame goes through the front end; its state comes from
+//   1. the IMU-only phase (static alignment, dead reckoning) until the body has climbed
+//      estimator.init.start_height_m with enough features tracked (paper III.C);
+//   2. then the next window_size keyframes are collected and handed to the initializer
+//      (homography, paper III.B-E, or the PnP baseline); their states are replaced by the
+//      initializer's; on failure the oldest keyframe is dropped and the next one retried;
+//   3. then the sliding-window back end (paper III.F) gives the state of every later frame.
+// A frame is processed once the IMU has reached its time, so that its IMU-only state and the
+// pre-integration up to it exist.
 #pragma once
 
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "backend/sliding_window.h"
 #include "core/calibration.h"
 #include "estimator/estimator_params.h"
 #include "estimator/imu_only_phase.h"
 #include "estimator/run_record.h"
 #include "frontend/feature_tracker.h"
+#include "imu/imu_buffer.h"
+#include "init/window_frame.h"
 #include "io/data_source.h"
 
 namespace hvio::estimator {
@@ -25,13 +38,36 @@ class Pipeline {
   RunRecord& record() { return record_; }
 
  private:
+  enum class Stage { kImuOnly, kInitializing, kVio };
+
+  struct PendingFrame {
+    frontend::FrameFeatures features;
+    size_t stats_row = 0;  // index in record_.frame_stats
+  };
+
   void onImu(const ImuSample& sample);
   void onFrame(const StereoFrame& frame);
-  void collectStates();
+  // Pairs the IMU-only states that became ready with their pending frames.
+  void processReadyFrames();
+  void processFrame(PendingFrame frame, const NavState& imu_only_state);
+  bool climbedToStart(const NavState& state, const frontend::FrameFeatures& features) const;
+  void addToInitWindow(const frontend::FrameFeatures& features, const NavState& state);
+  void tryInitialize();
+  // Replaces the trajectory rows of the window (and of the frames between its keyframes) by the
+  // initialized states.
+  void applyInitialization(const std::vector<NavState>& states);
+  void startPhase(const char* name, int64_t t_ns);
 
   EstimatorParams params_;
+  Calibration calibration_;
+  Vec3 g_w_;
   frontend::FeatureTracker tracker_;
   ImuOnlyPhase imu_only_;
+  imu::ImuBuffer imu_buffer_;
+  std::deque<PendingFrame> pending_;
+  Stage stage_ = Stage::kImuOnly;
+  std::vector<init::WindowFrame> init_window_;
+  std::unique_ptr<backend::SlidingWindow> backend_;
   int64_t max_feature_id_ = -1;
   RunRecord record_;
 };

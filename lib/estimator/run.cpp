@@ -85,7 +85,6 @@ RunSummary runEstimator(const RunOptions& options, const ProgressFn& progress) {
   info.dataset = options.dataset_dir;
   info.config_file = options.config_file;
   info.overrides = options.overrides;
-  info.init_method = init::initMethodName(params.init.method);
   // Output writing is not part of wall_s: run.json is written with it.
   info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   writeRunDirectory(options.out_dir, record, info, config);

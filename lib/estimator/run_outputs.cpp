@@ -58,18 +58,22 @@ Json vecToJson(const Vec3& v) {
   return out;
 }
 
-Json initJson(const std::string& method) {
-  Json init = Json::object();
-  init["method"] = method;
-  init["success"] = false;
-  init["t_ns"] = Json();
-  init["window_t_start_ns"] = Json();
-  init["window_t_end_ns"] = Json();
-  init["chosen_solution"] = Json();
-  init["scale"] = Json();
-  init["homography_inliers"] = Json();
-  init["homography_indicator"] = Json::array();
-  return init;
+Json initJson(const InitRecord& init) {
+  Json out = Json::object();
+  out["method"] = init.method;
+  out["success"] = init.success;
+  out["attempts"] = init.attempts;
+  out["last_failure"] = init.last_failure.empty() ? Json() : Json(init.last_failure);
+  out["t_ns"] = Json(init.t_ns);
+  out["window_t_start_ns"] = Json(init.window_t_start_ns);
+  out["window_t_end_ns"] = Json(init.window_t_end_ns);
+  out["chosen_solution"] = init.success ? Json(init.chosen_solution) : Json();
+  out["scale"] = Json(init.scale);
+  out["homography_inliers"] = Json(init.homography_inliers);
+  Json indicator = Json::array();
+  for (double v : init.homography_indicator) indicator.push(v);
+  out["homography_indicator"] = indicator;
+  return out;
 }
 
 Json alignmentJson(const imu::StaticAlignment& a) {
@@ -97,7 +101,7 @@ void checkRunDirectory(const std::string& out_dir) {
 
 void writeFeaturesCsv(const std::string& path, const std::vector<FrameStatsRow>& rows) {
   writeFileAtomically(path, [&](std::ostream& out) {
-    // sigma_px (paper eq. 17/20) stays empty until the back end computes it.
+    // sigma_px (paper eq. 17/20) is empty before the back end runs.
     out << "#timestamp [ns],tracks,new,stereo_matches,coverage,parallax_px,keyframe,"
            "rejected_flow,rejected_ransac,rejected_stereo,sigma_px\n";
     out << std::setprecision(6);
@@ -105,7 +109,9 @@ void writeFeaturesCsv(const std::string& path, const std::vector<FrameStatsRow>&
       const frontend::FrameStats& s = r.stats;
       out << r.t_ns << ',' << s.tracked << ',' << s.detected << ',' << s.stereo_matches << ','
           << s.coverage << ',' << s.parallax_px << ',' << (s.keyframe ? 1 : 0) << ','
-          << s.rejected_flow << ',' << s.rejected_ransac << ',' << s.rejected_stereo << ",\n";
+          << s.rejected_flow << ',' << s.rejected_ransac << ',' << s.rejected_stereo << ',';
+      if (r.sigma_px) out << *r.sigma_px;
+      out << '\n';
     }
   });
 }
@@ -130,7 +136,7 @@ void writeRunJson(const std::string& path, const RunRecord& record, const RunInf
     phases.push(phase);
   }
   root["phases"] = phases;
-  root["init"] = initJson(info.init_method);
+  root["init"] = initJson(record.init);
 
   Json counts = Json::object();
   counts["imu_samples"] = record.counts.imu_samples;

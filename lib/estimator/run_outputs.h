@@ -16,8 +16,7 @@ struct RunInfo {
   std::string dataset;
   std::string config_file;
   std::vector<std::string> overrides;
-  std::string init_method;  // "homography" | "pnp" | "none"
-  double wall_s = 0.0;      // processing time of the whole run
+  double wall_s = 0.0;  // processing time of the whole run
 };
 
 // Sensor time covered by the record divided by the processing time: > 1 is faster than real

@@ -23,6 +23,25 @@ struct Phase {
 struct FrameStatsRow {
   int64_t t_ns = 0;
   frontend::FrameStats stats;
+  // Median pixel deviation of the back end's visual residuals after this frame (paper eq. 17/20,
+  // or the fixed value); none before the back end runs.
+  std::optional<double> sigma_px;
+};
+
+// run.json "init": the visual-inertial initialization (paper III.B-E).
+struct InitRecord {
+  std::string method;  // "homography" | "pnp"
+  bool success = false;
+  int attempts = 0;
+  std::string last_failure;  // reason of the last failed attempt
+  // On success: when, the window (paper IV.A: the init window of the evaluation) and diagnostics.
+  std::optional<int64_t> t_ns;
+  std::optional<int64_t> window_t_start_ns;
+  std::optional<int64_t> window_t_end_ns;
+  std::string chosen_solution;
+  std::optional<double> scale;
+  std::optional<int> homography_inliers;
+  std::vector<double> homography_indicator;  // eq. 21 per inlier
 };
 
 struct RunCounts {
@@ -38,6 +57,7 @@ struct RunRecord {
   std::vector<NavState> trajectory;  // one per stereo frame
   std::vector<FrameStatsRow> frame_stats;
   std::vector<Phase> phases;
+  InitRecord init;
   std::optional<imu::StaticAlignment> alignment;
   RunCounts counts;
   std::optional<int64_t> t_first_ns;  // first and last measurement

@@ -1,0 +1,127 @@
+// The whole estimator on a simulated vertical take-off over the helipad (12 s: 3 s at rest, a
+// slow rise to 0.8 m at 5 s, then a climb through the 1 m start height to 6 m at 9 s): the IMU-only phase, the
+// initialization and the sliding-window VIO, for the paper system and the VINS-Fusion-like
+// baseline, scored by the evaluator against the simulator's ground truth.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include <yaml-cpp/yaml.h>
+
+#include "eval/evaluate.h"
+#include "estimator/run.h"
+#include "io/config.h"
+#include "sim/simulate.h"
+#include "test_utils.h"
+
+namespace hvio::estimator {
+namespace {
+
+struct Outcome {
+  YAML::Node run_json;
+  eval::Metrics metrics;
+};
+
+class PipelineSim : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = std::make_unique<test::TempDir>();
+    const Config cfg =
+        Config::fromFile("configs/sim/vertical_takeoff.yaml", {"duration_s=12", "seed=5"});
+    const sim::SimParams params = sim::loadSimParams(cfg.root());
+    cfg.checkAllKeysUsed();
+    sim::simulate(params, dataset());
+  }
+  static void TearDownTestSuite() { tmp_.reset(); }
+
+  static std::string dataset() { return *tmp_ / "vertical"; }
+
+  // Runs `config` (with overrides) once and evaluates it (posyaw on the init window).
+  static const Outcome& outcome(const std::string& config,
+                                const std::vector<std::string>& overrides = {}) {
+    std::string key = config;
+    for (const std::string& o : overrides) key += " " + o;
+    auto found = outcomes_.find(key);
+    if (found != outcomes_.end()) return found->second;
+    const std::string run_dir = *tmp_ / ("run" + std::to_string(outcomes_.size()));
+    runEstimator({dataset(), config, overrides, run_dir});
+    eval::EvalOptions options;
+    options.dataset_dir = dataset();
+    options.run_dir = run_dir;
+    options.plots = false;
+    Outcome out{YAML::LoadFile(run_dir + "/run.json"), eval::evaluateRun(options).metrics};
+    std::printf("%-40s init %s  ATE %.3f m  final drift %.3f m\n", key.c_str(),
+                out.run_json["init"]["success"].as<bool>() ? "yes" : "no ",
+                out.metrics.long_term.ate_m.norm, out.metrics.long_term.final_drift_m);
+    return outcomes_.emplace(key, std::move(out)).first->second;
+  }
+
+  static std::unique_ptr<test::TempDir> tmp_;
+  static std::map<std::string, Outcome> outcomes_;
+};
+
+std::unique_ptr<test::TempDir> PipelineSim::tmp_;
+std::map<std::string, Outcome> PipelineSim::outcomes_;
+
+// The run.json contract of a run that initialized: three contiguous phases, the init window
+// inside the initializing phase and ending when VIO starts.
+void expectInitializedRun(const YAML::Node& run, const std::string& method) {
+  const YAML::Node init = run["init"];
+  EXPECT_EQ(init["method"].as<std::string>(), method);
+  ASSERT_TRUE(init["success"].as<bool>()) << init["last_failure"];
+  const YAML::Node phases = run["phases"];
+  ASSERT_EQ(phases.size(), 3u);
+  EXPECT_EQ(phases[0]["name"].as<std::string>(), "imu_only");
+  EXPECT_EQ(phases[1]["name"].as<std::string>(), "initializing");
+  EXPECT_EQ(phases[2]["name"].as<std::string>(), "vio");
+  for (size_t k = 1; k < 3; ++k) {
+    EXPECT_EQ(phases[k]["t_start_ns"].as<int64_t>(), phases[k - 1]["t_end_ns"].as<int64_t>());
+  }
+  const int64_t window_start = init["window_t_start_ns"].as<int64_t>();
+  const int64_t window_end = init["window_t_end_ns"].as<int64_t>();
+  EXPECT_GE(window_start, phases[1]["t_start_ns"].as<int64_t>());
+  EXPECT_LT(window_start, window_end);
+  EXPECT_EQ(window_end, phases[2]["t_start_ns"].as<int64_t>());
+  EXPECT_EQ(init["t_ns"].as<int64_t>(), window_end);
+  // The body passes 1 m just after 5 s; the window is ten keyframes of a fast climb, so the
+  // whole initialization is over within 3 s of it.
+  const double t_vio_s = 1e-9 * static_cast<double>(phases[2]["t_start_ns"].as<int64_t>() -
+                                                    phases[0]["t_start_ns"].as<int64_t>());
+  EXPECT_GT(t_vio_s, 4.0);
+  EXPECT_LT(t_vio_s, 8.0);
+}
+
+TEST_F(PipelineSim, PaperSystemInitializesWithTheHomography) {
+  const Outcome& paper = outcome("configs/paper.yaml");
+  expectInitializedRun(paper.run_json, "homography");
+  const YAML::Node init = paper.run_json["init"];
+  EXPECT_GT(init["homography_inliers"].as<int>(), 0);
+  EXPECT_GT(init["homography_indicator"].size(), 0u);
+  EXPECT_GT(init["scale"].as<double>(), 0.0);
+  // Every inlier of a flat helipad fits its homography (paper Fig. 9: below 0.03 in normalized
+  // units on real data).
+  for (const YAML::Node& v : init["homography_indicator"]) EXPECT_LT(v.as<double>(), 0.03);
+}
+
+TEST_F(PipelineSim, BaselineInitializesWithPnp) {
+  expectInitializedRun(outcome("configs/baseline.yaml").run_json, "pnp");
+}
+
+// Stereo observes the position once initialized: the VIO error over the run must be well below
+// the IMU-only dead reckoning's, whose error grows with the square of time (about 0.3 m 5 s
+// after lift-off, measured in test_imu_sim). Half of it is a loose bound for any working VIO.
+TEST_F(PipelineSim, VioBeatsImuOnly) {
+  const Outcome& imu_only = outcome("configs/paper.yaml", {"estimator.init.start_height_m=1000"});
+  EXPECT_FALSE(imu_only.run_json["init"]["success"].as<bool>());
+  ASSERT_EQ(imu_only.run_json["phases"].size(), 1u);
+  for (const char* config : {"configs/paper.yaml", "configs/baseline.yaml"}) {
+    EXPECT_LT(outcome(config).metrics.long_term.ate_m.norm,
+              0.5 * imu_only.metrics.long_term.ate_m.norm)
+        << config;
+  }
+}
+
+}  // namespace
+}  // namespace hvio::estimator
