@@ -30,6 +30,11 @@ estimator:
     method: homography
     start_height_m: 1.0
     min_features: 30
+    homography_ransac_px: 1.0
+    pnp_ransac_px: 2.0
+    max_scale_deviation: 0.5
+    velocity_huber_px_per_s: 5.0
+    min_velocity_features: 10
   pixel_deviation:
     mode: dynamic
     fixed_px: 1.5

@@ -12,8 +12,22 @@ InitParams loadInitParams(const ConfigSection& section) {
       "method", {{"homography", InitMethod::kHomography}, {"pnp", InitMethod::kPnp}}, &p.method);
   section.get("start_height_m", &p.start_height_m);
   section.get("min_features", &p.min_features);
+  section.get("homography_ransac_px", &p.homography_ransac_px);
+  section.get("pnp_ransac_px", &p.pnp_ransac_px);
+  section.get("max_scale_deviation", &p.max_scale_deviation);
+  section.get("velocity_huber_px_per_s", &p.velocity_huber_px_per_s);
+  section.get("min_velocity_features", &p.min_velocity_features);
   if (!(p.start_height_m >= 0.0)) throw section.error("start_height_m", "must be >= 0");
-  if (p.min_features < 0) throw section.error("min_features", "must be >= 0");
+  // Four correspondences determine a homography and a PnP pose; fewer cannot be checked.
+  if (p.min_features < 4) throw section.error("min_features", "must be >= 4");
+  if (!(p.homography_ransac_px > 0.0)) throw section.error("homography_ransac_px", "must be > 0");
+  if (!(p.pnp_ransac_px > 0.0)) throw section.error("pnp_ransac_px", "must be > 0");
+  if (!(p.max_scale_deviation > 0.0)) throw section.error("max_scale_deviation", "must be > 0");
+  if (!(p.velocity_huber_px_per_s > 0.0)) {
+    throw section.error("velocity_huber_px_per_s", "must be > 0");
+  }
+  // Three unknowns of the velocity need at least two features (two equations each).
+  if (p.min_velocity_features < 2) throw section.error("min_velocity_features", "must be >= 2");
   return p;
 }
 

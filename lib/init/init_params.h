@@ -1,5 +1,4 @@
-// Settings of the visual-inertial initialization (paper III.B-E; estimator.init.*). Only the
-// parameters for now: the homography and PnP initializers read them in later work.
+// Settings of the visual-inertial initialization (paper III.B-E; estimator.init.*).
 #pragma once
 
 #include "io/config.h"
@@ -13,8 +12,23 @@ struct InitParams {
   // Initialization starts when the body is this high above its start (paper III.C: "a pre-set
   // height, normally less than 3 m"); before that the estimator is IMU-only.
   double start_height_m = 1.0;
-  // Fewer tracked features than this: stay IMU-only (paper III.C, last paragraph).
+  // Fewer features common to two keyframes (homography), or fewer 3D-2D pairs (PnP): the
+  // initialization fails and the estimator stays IMU-only (paper III.C, last paragraph).
   int min_features = 30;
+  // RANSAC thresholds in pixels of cam0; divided by its focal length for the normalized
+  // coordinates the estimation works in. The front end's tracks are within ~0.5 px of the truth
+  // (lib/frontend figures), so 1 px keeps them and rejects off-plane points and bad tracks.
+  double homography_ransac_px = 1.0;
+  double pnp_ransac_px = 2.0;
+  // A keyframe pair's scale (eq. 8, the plane distance in metres) farther than this fraction
+  // from the stereo plane distance (median over the triangulated points) is absurd: failure.
+  double max_scale_deviation = 0.5;
+  // Motion-field velocity (eq. 9-14): Huber threshold on the normalized velocity residual, in
+  // pixels per second (the front end's finite-difference velocity has ~0.15 px / 0.05 s = 3
+  // px/s of noise), and the fewest features with a velocity below which the keyframe keeps its
+  // IMU-only velocity.
+  double velocity_huber_px_per_s = 5.0;
+  int min_velocity_features = 10;
 };
 
 // "homography" or "pnp", as written in configs and run.json.
