@@ -25,14 +25,24 @@ struct InitResult {
   imu::ImuBias bias;  // calibrated biases (gyroscope from the visual rotations)
 
   // Diagnostics for run.json "init".
-  std::string chosen_solution;  // e.g. the decomposition index picked by eq. 5; "pnp" for PnP
-  double scale = 0.0;           // eq. 8 (homography); 1 for PnP (stereo is metric)
-  int homography_inliers = 0;   // summed over the keyframe pairs
+  // Homography: the index (into cv::decomposeHomographyMat's four) chosen by eq. 5 for each
+  // keyframe pair, oldest first, comma-separated ("1,1,0,..."); "pnp" for PnP.
+  std::string chosen_solution;
+  // Homography: the median over the keyframe pairs of eq. 8's s, which with OpenCV's
+  // normalization (t / d) is camera i's distance to the ground plane in metres; 1 for PnP.
+  double scale = 0.0;
+  int homography_inliers = 0;                // summed over the keyframe pairs
   std::vector<double> homography_indicator;  // eq. 21 of every inlier, normalized units
+  // Homography: keyframes whose velocity stayed the IMU-only one (fewer than
+  // params.min_velocity_features tracked features for the motion field).
+  int imu_velocity_frames = 0;
 };
 
 // Dispatches on params.method. `window`: consecutive keyframes, oldest first, at least two, each
-// after the first with imu_from_previous set. g_w: world gravity (0, 0, -g).
+// after the first with imu_from_previous set, times increasing; otherwise throws
+// std::invalid_argument (a programming error). Ordinary data never throws: a failure is
+// success = false with the reason. g_w: world gravity (0, 0, -g); neither method needs it (the
+// accelerometer bias is left to the back end, as in VINS-Fusion's stereo initialization).
 InitResult initialize(const InitParams& params, const std::vector<WindowFrame>& window,
                       const Calibration& calibration, const Vec3& g_w);
 

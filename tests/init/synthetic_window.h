@@ -118,7 +118,8 @@ inline SyntheticWindow makeSyntheticWindow(const SyntheticOptions& o) {
       if (!inImage(T_c0_w, points_w[id])) continue;
       frontend::FeatureObservation obs;
       obs.id = static_cast<int64_t>(id);
-      obs.age = ++age[id];
+      // Tracked since before the window: every observation has a measured velocity.
+      obs.age = ++age[id] + 1;
       obs.xy = *projectNormalized(T_c0_w, points_w[id]) + noise_xy * Vec2(normal(rng), normal(rng));
       obs.uv_px = cam.normalizedToPixel(obs.xy);
       const double h = 1e-5;

@@ -1,0 +1,31 @@
+// The two initialization methods behind initialize() (initializer.h), on a validated window,
+// and the steps they share.
+#pragma once
+
+#include <vector>
+
+#include "init/initializer.h"
+
+namespace hvio::init {
+
+// Paper III.B-E: homography chain, PnP scale, gyroscope bias, motion-field velocities.
+InitResult initializeHomography(const InitParams& params, const std::vector<WindowFrame>& window,
+                                const Calibration& calibration);
+
+// VINS-Fusion's stereo initialization: PnP chain on stereo-triangulated points, gyroscope bias,
+// IMU-propagated velocities.
+InitResult initializePnp(const InitParams& params, const std::vector<WindowFrame>& window,
+                         const Calibration& calibration);
+
+// Body poses T_w_b = T_w_c T_b_c^-1 of the camera poses.
+std::vector<SE3> bodyPoses(const std::vector<SE3>& T_w_c, const SE3& T_b_c);
+
+// Gyroscope bias of the visual attitudes (gyro_bias.h).
+Vec3 gyroBiasOfPoses(const std::vector<SE3>& T_w_b, const std::vector<WindowFrame>& window);
+
+// Success: one state per frame at T_w_b and v_w_b with the calibrated gyroscope bias; the
+// accelerometer bias stays the state's (the back end estimates it).
+void setStates(const std::vector<WindowFrame>& window, const std::vector<SE3>& T_w_b,
+               const std::vector<Vec3>& v_w_b, const Vec3& bias_gyro, InitResult* result);
+
+}  // namespace hvio::init

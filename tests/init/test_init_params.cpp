@@ -1,0 +1,43 @@
+// estimator.init.* keys: defaults equal to configs/sim_downward.yaml, every bad value rejected
+// naming its key.
+#include <gtest/gtest.h>
+
+#include "init/init_params.h"
+#include "test_utils.h"
+
+namespace hvio::init {
+namespace {
+
+InitParams load(const std::string& yaml) {
+  return loadInitParams(Config::fromString(yaml, "test.yaml").section("estimator.init"));
+}
+
+TEST(InitParams, DefaultsAreTheDefaultConfigs) {
+  const Config config = Config::fromFile("configs/sim_downward.yaml");
+  const InitParams file = loadInitParams(config.section("estimator.init"));
+  const InitParams code;
+  EXPECT_EQ(file.method, code.method);
+  EXPECT_EQ(file.start_height_m, code.start_height_m);
+  EXPECT_EQ(file.min_features, code.min_features);
+  EXPECT_EQ(file.homography_ransac_px, code.homography_ransac_px);
+  EXPECT_EQ(file.pnp_ransac_px, code.pnp_ransac_px);
+  EXPECT_EQ(file.max_scale_deviation, code.max_scale_deviation);
+  EXPECT_EQ(file.velocity_huber_px_per_s, code.velocity_huber_px_per_s);
+  EXPECT_EQ(file.min_velocity_features, code.min_velocity_features);
+  const InitParams p = load("estimator: {init: {method: pnp, homography_ransac_px: 2.5}}");
+  EXPECT_EQ(p.method, InitMethod::kPnp);
+  EXPECT_EQ(p.homography_ransac_px, 2.5);
+}
+
+TEST(InitParams, BadValuesNameTheKey) {
+  for (const std::string key :
+       {"start_height_m: -1", "min_features: 3", "homography_ransac_px: 0", "pnp_ransac_px: -2",
+        "max_scale_deviation: 0", "velocity_huber_px_per_s: 0", "min_velocity_features: 1"}) {
+    const std::string name = key.substr(0, key.find(':'));
+    const InputError e = test::expectInputError([&] { load("estimator: {init: {" + key + "}}"); });
+    EXPECT_NE(std::string(e.what()).find("estimator.init." + name), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace hvio::init

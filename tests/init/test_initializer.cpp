@@ -1,0 +1,247 @@
+// Both initializers on the synthetic take-off (synthetic_window.h): exact recovery without
+// noise, bounded errors with 0.5 px of noise, gyroscope-bias recovery, the motion-field velocity,
+// failures on poor data and the programming errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+#include "init/initializer.h"
+#include "init/motion_field.h"
+#include "synthetic_window.h"
+
+namespace hvio::init {
+namespace {
+
+const Vec3 kGravity(0, 0, -9.81);
+
+struct Errors {
+  double position_m = 0.0;  // max over the window
+  double rotation_rad = 0.0;
+  double velocity_mps = 0.0;
+};
+
+Errors maxErrors(const InitResult& r, const test::SyntheticWindow& s) {
+  Errors e;
+  for (size_t k = 0; k < s.truth.size(); ++k) {
+    const NavState& a = r.states[k];
+    const NavState& b = s.truth[k];
+    EXPECT_EQ(a.t_ns, b.t_ns);
+    e.position_m = std::max(e.position_m, (a.p_w_b - b.p_w_b).norm());
+    e.rotation_rad = std::max(e.rotation_rad, logQuat(a.q_w_b.conjugate() * b.q_w_b).norm());
+    e.velocity_mps = std::max(e.velocity_mps, (a.v_w_b - b.v_w_b).norm());
+  }
+  return e;
+}
+
+InitParams params(InitMethod method) {
+  InitParams p;
+  p.method = method;
+  return p;
+}
+
+// Camera heights above the plane at the keyframes i of the pairs, for eq. 8's scale.
+double medianPairPlaneDistance(const test::SyntheticWindow& s) {
+  std::vector<double> d;
+  for (size_t i = 0; i + 1 < s.truth.size(); ++i) {
+    d.push_back((SE3(s.truth[i].q_w_b, s.truth[i].p_w_b) * s.calib.cam0.T_b_c).translation().z());
+  }
+  std::sort(d.begin(), d.end());
+  return d[d.size() / 2];
+}
+
+TEST(HomographyInitializer, NoiseFreeRecoversPosesScaleAndVelocities) {
+  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  const InitResult r = initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  ASSERT_EQ(r.states.size(), s.window.size());
+  const Errors e = maxErrors(r, s);
+  std::printf("homography, noise-free: max errors %.2e m, %.2e rad, %.2e m/s, bias %.2e rad/s\n",
+              e.position_m, e.rotation_rad, e.velocity_mps, r.bias.gyro_radps.norm());
+  // Exact data: what remains is the double-precision estimation chained over 9 pairs.
+  EXPECT_LT(e.position_m, 1e-6);
+  EXPECT_LT(e.rotation_rad, 1e-6);
+  // The measured velocities are exact instantaneous ones and the motion field is exact for a
+  // plane: only the 1e-5 s central differences (error ~1e-10) and the chained poses remain.
+  EXPECT_LT(e.velocity_mps, 1e-5);
+  // Zero true bias; the residual is the mid-point rule's rotation error on the rocking motion
+  // (jerk ~0.4 rad/s^3: ~dt^3 x 0.4 / 12 ~ 4e-9 rad per 5 ms step, 40 steps per 0.2 s pair):
+  // up to ~1e-6 rad/s.
+  EXPECT_LT(r.bias.gyro_radps.norm(), 1e-6);
+  EXPECT_NEAR(r.scale, medianPairPlaneDistance(s), 1e-6);
+  EXPECT_EQ(r.homography_inliers, static_cast<int>(r.homography_indicator.size()));
+  EXPECT_EQ(std::count(r.chosen_solution.begin(), r.chosen_solution.end(), ','),
+            static_cast<long>(s.window.size()) - 2);
+  EXPECT_EQ(r.imu_velocity_frames, 0);
+  // The world frame is kept: frame 0 is its IMU-only pose.
+  EXPECT_LT((r.states[0].p_w_b - s.window[0].state.p_w_b).norm(), 1e-12);
+}
+
+TEST(HomographyInitializer, RecoversASyntheticGyroBias) {
+  test::SyntheticOptions o;
+  o.gyro_bias_radps = Vec3(0.01, -0.02, 0.015);
+  const test::SyntheticWindow s = test::makeSyntheticWindow(o);
+  const InitResult r = initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  const double bias_error = (r.bias.gyro_radps - o.gyro_bias_radps).norm();
+  const Errors e = maxErrors(r, s);
+  std::printf("homography, gyro bias 0.027 rad/s: bias error %.2e rad/s, velocity %.2e m/s\n",
+              bias_error, e.velocity_mps);
+  // The pre-integration is linearized at 0 and corrected to first order; the second
+  // Gauss-Newton step re-evaluates the residual with the correction, leaving the second-order
+  // term (~|J b|^2 / 2 ~ 1e-5 rad over 0.2 s) of the first-order model: ~1e-5 rad/s. Bound
+  // 1e-4 rad/s, a fifth of the 5e-4 rad/s to which an in-flight gyro bias is worth knowing.
+  EXPECT_LT(bias_error, 1e-4);
+  EXPECT_EQ(r.states[3].bias_gyro_radps, r.bias.gyro_radps);
+  // The motion field uses the bias-corrected rate: 1e-4 rad/s of rate error moves a point at
+  // depth z ~ 3 m by ~3e-4 m/s.
+  EXPECT_LT(e.velocity_mps, 1e-3);
+}
+
+TEST(HomographyInitializer, HalfPixelNoise) {
+  test::SyntheticOptions o;
+  o.noise_px = 0.5;
+  o.velocity_noise_px_per_s = 3.0;
+  const test::SyntheticWindow s = test::makeSyntheticWindow(o);
+  const InitResult r = initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  const Errors e = maxErrors(r, s);
+  std::printf(
+      "homography, 0.5 px: max errors %.3f m, %.4f rad, %.3f m/s; bias %.4f rad/s; scale %.3f "
+      "(truth %.3f)\n",
+      e.position_m, e.rotation_rad, e.velocity_mps, r.bias.gyro_radps.norm(), r.scale,
+      medianPairPlaneDistance(s));
+  // Per pair (test_homography): rotation ~2e-3 rad one sigma (measured up to 7e-3), translation
+  // ~1 cm. The pair errors are correlated (the rotation-translation ambiguity lies along the
+  // same climb direction for every pair), so they add up nearly linearly over the 9 pairs:
+  // up to ~9 x 7e-3 = 0.063 rad; bound 0.07 rad. Position: the translation errors plus the
+  // attitude error times the 0.2-0.4 m steps, summed: ~9 x (1.7 cm + 0.06 x 0.3 m) ~ 0.3 m in
+  // the worst case; bound 0.3 m.
+  EXPECT_LT(e.rotation_rad, 0.07);
+  EXPECT_LT(e.position_m, 0.3);
+  // Velocity: ~150 features x 2 components of 3 px/s (7.5e-3 normalized/s) at depths 1-4 m
+  // average to ~1 cm/s; the attitude error (< 0.07 rad) turns the 1.2-1.5 m/s velocity by up to
+  // 0.1 m/s and the plane's normal (< 0.1) and distance (< 10 %) errors scale it by up to ~10 %:
+  // bound 0.3 m/s.
+  EXPECT_LT(e.velocity_mps, 0.3);
+  // Gyro bias from rotations good to ~5e-3 rad per 0.2 s pair, averaged over 9: ~1e-2 rad/s.
+  EXPECT_LT(r.bias.gyro_radps.norm(), 0.03);
+  EXPECT_NEAR(r.scale, medianPairPlaneDistance(s), 0.1 * medianPairPlaneDistance(s));
+  // Eq. 21 of inliers is below the RANSAC threshold (1 px).
+  for (double ind : r.homography_indicator) EXPECT_LT(ind, 1.0 / s.calib.cam0.model.fu());
+}
+
+TEST(PnpInitializer, NoiseFreeRecoversPosesAndKeepsImuVelocities) {
+  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  const InitResult r = initialize(params(InitMethod::kPnp), s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  const Errors e = maxErrors(r, s);
+  std::printf("pnp, noise-free: max errors %.2e m, %.2e rad\n", e.position_m, e.rotation_rad);
+  EXPECT_LT(e.position_m, 1e-6);
+  EXPECT_LT(e.rotation_rad, 1e-6);
+  EXPECT_LT(r.bias.gyro_radps.norm(), 1e-6);
+  for (size_t k = 0; k < s.window.size(); ++k) {
+    EXPECT_EQ(r.states[k].v_w_b, s.window[k].state.v_w_b);
+  }
+  EXPECT_EQ(r.chosen_solution, "pnp");
+  EXPECT_EQ(r.scale, 1.0);
+  EXPECT_EQ(r.homography_inliers, 0);
+  EXPECT_TRUE(r.homography_indicator.empty());
+}
+
+TEST(PnpInitializer, HalfPixelNoiseAndGyroBias) {
+  test::SyntheticOptions o;
+  o.noise_px = 0.5;
+  o.gyro_bias_radps = Vec3(0.01, -0.02, 0.015);
+  const test::SyntheticWindow s = test::makeSyntheticWindow(o);
+  const InitResult r = initialize(params(InitMethod::kPnp), s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  const Errors e = maxErrors(r, s);
+  std::printf("pnp, 0.5 px: max errors %.3f m, %.4f rad; bias error %.4f rad/s\n", e.position_m,
+              e.rotation_rad, (r.bias.gyro_radps - o.gyro_bias_radps).norm());
+  // Stereo depth at 1-4 m with a 0.1 m baseline and f ~ 400 px: 0.7 px of disparity noise is
+  // 1.5-25 % of depth per point, averaged over ~100 points per PnP; each pose carries the error
+  // of the map it was solved against, which was triangulated at the previous poses, so the
+  // errors accumulate along the window like the homography chain's: ~5e-3 rad per keyframe,
+  // up to ~0.045 rad and a few cm per keyframe. Bounds 0.05 rad and 0.3 m.
+  EXPECT_LT(e.rotation_rad, 0.05);
+  EXPECT_LT(e.position_m, 0.3);
+  EXPECT_LT((r.bias.gyro_radps - o.gyro_bias_radps).norm(), 0.03);
+}
+
+TEST(MotionField, RecoversTheVelocityDespiteOutliers) {
+  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  const size_t k = 5;
+  const NavState& truth = s.truth[k];
+  const SE3 T_w_b(truth.q_w_b, truth.p_w_b);
+  const SE3 T_w_c = T_w_b * s.calib.cam0.T_b_c;
+  MotionFieldFrame frame{T_w_b, s.calib.cam0.T_b_c, s.w_b_true[k],
+                         T_w_c.rotation().transpose() * Vec3(0, 0, -1), T_w_c.translation().z()};
+  std::vector<FeatureVelocity> features;
+  for (const auto& f : s.window[k].features.features) {
+    features.push_back({f.xy, f.velocity_xy_per_s});
+  }
+  // Every tenth measurement grossly wrong (a bad track): 50 px/s.
+  for (size_t n = 0; n < features.size(); n += 10) {
+    features[n].velocity_xy_per_s += Vec2(0.12, -0.1);
+  }
+  const double huber = 5.0 / s.calib.cam0.model.fu();
+  const auto v = solveVelocity(frame, features, Vec3::Zero(), huber, 10);
+  ASSERT_TRUE(v);
+  // The rotation (0.3 rad/s of yaw, rocking) is in the motion field: without it the fit would
+  // be off by ~w z ~ 0.3 * 3 m ~ 1 m/s. With Huber the 10 % outliers weigh as inliers with a
+  // residual of 5 px/s each: their pull is ~0.1 * 5 px/s / (f / z) ~ 4e-3 m/s.
+  EXPECT_LT((*v - truth.v_w_b).norm(), 0.02);
+  frame.w_b_radps.setZero();
+  const auto no_rotation = solveVelocity(frame, features, Vec3::Zero(), huber, 10);
+  ASSERT_TRUE(no_rotation);
+  EXPECT_GT((*no_rotation - truth.v_w_b).norm(), 0.1);
+  EXPECT_FALSE(solveVelocity(frame,
+                             std::vector<FeatureVelocity>(features.begin(), features.begin() + 5),
+                             Vec3::Zero(), huber, 10));
+}
+
+TEST(Initializers, FailOnTooFewFeaturesOrNoStereo) {
+  test::SyntheticWindow s = test::makeSyntheticWindow({});
+  std::vector<WindowFrame> few = s.window;
+  few[4].features.features.resize(20);
+  for (InitMethod method : {InitMethod::kHomography, InitMethod::kPnp}) {
+    const InitResult r = initialize(params(method), few, s.calib, kGravity);
+    EXPECT_FALSE(r.success);
+    EXPECT_TRUE(r.states.empty());
+    EXPECT_NE(r.failure.find("20"), std::string::npos) << r.failure;
+  }
+  for (WindowFrame& f : s.window) {
+    for (auto& obs : f.features.features) obs.right.reset();
+  }
+  for (InitMethod method : {InitMethod::kHomography, InitMethod::kPnp}) {
+    const InitResult r = initialize(params(method), s.window, s.calib, kGravity);
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.failure.find("PnP failed on 0"), std::string::npos) << r.failure;
+  }
+}
+
+TEST(HomographyInitializer, FallsBackToImuVelocityWithoutTrackedFeatures) {
+  test::SyntheticWindow s = test::makeSyntheticWindow({});
+  for (auto& obs : s.window[2].features.features) obs.age = 1;
+  const InitResult r = initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  EXPECT_EQ(r.imu_velocity_frames, 1);
+  EXPECT_EQ(r.states[2].v_w_b, s.window[2].state.v_w_b);
+}
+
+TEST(Initializers, ProgrammingErrorsThrow) {
+  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  const std::vector<WindowFrame> one(s.window.begin(), s.window.begin() + 1);
+  EXPECT_THROW(initialize(InitParams(), one, s.calib, kGravity), std::invalid_argument);
+  std::vector<WindowFrame> missing = s.window;
+  missing[3].imu_from_previous.reset();
+  EXPECT_THROW(initialize(InitParams(), missing, s.calib, kGravity), std::invalid_argument);
+  std::vector<WindowFrame> unordered = s.window;
+  std::swap(unordered[2], unordered[3]);
+  EXPECT_THROW(initialize(InitParams(), unordered, s.calib, kGravity), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hvio::init
