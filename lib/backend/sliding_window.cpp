@@ -1,0 +1,465 @@
+#include "backend/sliding_window.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include "backend/pixel_deviation.h"
+#include "backend/reprojection_factors.h"
+#include "imu/imu_factor.h"
+
+namespace hvio::backend {
+
+namespace {
+
+double focalPx(const CameraModel& model) { return 0.5 * (model.fu() + model.fv()); }
+
+SE3 poseOf(const double* block) {
+  return SE3(Eigen::Map<const Quat>(block + 3), Eigen::Map<const Vec3>(block));
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+// One visual residual with what outlier rejection needs to find its observation again.
+struct SlidingWindow::VisualResidual {
+  std::unique_ptr<ceres::CostFunction> cost;
+  std::vector<double*> blocks;
+  double sigma_px = 0.0;
+  int64_t id = 0;
+  Frame* frame = nullptr;  // where the observation is
+  bool right = false;      // the right camera's observation
+  bool stereo = false;     // type 1 (anchor left -> anchor right)
+};
+
+SlidingWindow::SlidingWindow(const BackendParams& params,
+                             const PixelDeviationParams& pixel_deviation,
+                             const Calibration& calibration, const Vec3& g_w,
+                             const imu::ImuParams& imu_params)
+    : params_(params),
+      pixel_deviation_(pixel_deviation),
+      calibration_(calibration),
+      g_w_(g_w),
+      imu_params_(imu_params),
+      f0_px_(focalPx(calibration.cam0.model)),
+      f1_px_(focalPx(calibration.cam1.model)),
+      T_c1_c0_(calibration.T_c0_c1().inverse()),
+      huber_(params.huber_sigmas) {}
+
+SlidingWindow::~SlidingWindow() = default;
+
+std::unique_ptr<SlidingWindow::Frame> SlidingWindow::makeFrame(
+    int64_t t_ns, const frontend::FrameFeatures& features, const NavState& state,
+    const Vec3& w_b_radps) {
+  auto f = std::make_unique<Frame>();
+  f->t_ns = t_ns;
+  f->keyframe = features.stats.keyframe;
+  Eigen::Map<Vec3>(f->pose) = state.p_w_b;
+  Eigen::Map<Quat>(f->pose + 3) = state.q_w_b.normalized();
+  Eigen::Map<Vec3>(f->speed_bias) = state.v_w_b;
+  Eigen::Map<Vec3>(f->speed_bias + 3) = state.bias_gyro_radps;
+  Eigen::Map<Vec3>(f->speed_bias + 6) = state.bias_accel_mps2;
+  f->w_b_radps = w_b_radps;
+  for (const frontend::FeatureObservation& o : features.features) {
+    Observation obs;
+    obs.xy = o.xy;
+    if (o.right) obs.xy_right = o.right->xy;
+    f->observations[o.id] = obs;
+  }
+  return f;
+}
+
+NavState SlidingWindow::stateOf(const Frame& frame) const {
+  NavState s;
+  s.t_ns = frame.t_ns;
+  s.p_w_b = Eigen::Map<const Vec3>(frame.pose);
+  s.q_w_b = Eigen::Map<const Quat>(frame.pose + 3).normalized();
+  s.v_w_b = Eigen::Map<const Vec3>(frame.speed_bias);
+  s.bias_gyro_radps = Eigen::Map<const Vec3>(frame.speed_bias + 3);
+  s.bias_accel_mps2 = Eigen::Map<const Vec3>(frame.speed_bias + 6);
+  return s;
+}
+
+void SlidingWindow::initialize(std::vector<init::WindowFrame> keyframes) {
+  if (keyframes.size() < 2) throw std::invalid_argument("the window needs at least 2 keyframes");
+  frames_.clear();
+  tracks_.clear();
+  prior_.reset();
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    init::WindowFrame& w = keyframes[k];
+    if (k > 0 && w.t_ns <= keyframes[k - 1].t_ns) {
+      throw std::invalid_argument("window keyframes out of time order");
+    }
+    if (k > 0 && !w.imu_from_previous) {
+      throw std::invalid_argument("window keyframe without the IMU from the previous one");
+    }
+    auto f = makeFrame(w.t_ns, w.features, w.state, w.w_b_radps);
+    f->keyframe = true;  // the initializer's window holds keyframes only
+    if (k > 0) f->imu_from_previous = std::move(w.imu_from_previous);
+    frames_.push_back(std::move(f));
+    registerTracks(*frames_.back());
+  }
+  triangulate();
+  last_solve_ = SolveStats();
+}
+
+int64_t SlidingWindow::oldestTimeNs() const {
+  if (frames_.empty()) throw std::logic_error("the sliding window is not initialized");
+  return frames_.front()->t_ns;
+}
+
+std::vector<NavState> SlidingWindow::states() const {
+  std::vector<NavState> out;
+  for (const auto& f : frames_) out.push_back(stateOf(*f));
+  return out;
+}
+
+void SlidingWindow::registerTracks(Frame& frame) {
+  for (const auto& entry : frame.observations) {
+    tracks_.try_emplace(entry.first, Track{&frame, 0.0, false});
+  }
+}
+
+void SlidingWindow::removeFrame(size_t index) {
+  const Frame* gone = frames_[index].get();
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    Track& t = it->second;
+    if (t.anchor != gone) {
+      ++it;
+      continue;
+    }
+    Frame* next = nullptr;
+    for (size_t k = index + 1; k < frames_.size() && !next; ++k) {
+      if (frames_[k]->observations.count(it->first)) next = frames_[k].get();
+    }
+    if (!next) {
+      it = tracks_.erase(it);
+      continue;
+    }
+    if (t.has_depth) {
+      // Move the point from the old anchor's left camera into the new one's.
+      const SE3 T_w_c_old = poseOf(gone->pose) * calibration_.cam0.T_b_c;
+      const SE3 T_c_new_w = (poseOf(next->pose) * calibration_.cam0.T_b_c).inverse();
+      const Vec2& xy = gone->observations.at(it->first).xy;
+      const Vec3 p_c = T_c_new_w * (T_w_c_old * (Vec3(xy.x(), xy.y(), 1.0) / t.inverse_depth));
+      t.has_depth = p_c.z() > params_.min_depth_m && p_c.z() < params_.max_depth_m;
+      t.inverse_depth = 1.0 / p_c.z();
+    }
+    t.anchor = next;
+    ++it;
+  }
+  frames_.erase(frames_.begin() + static_cast<std::ptrdiff_t>(index));
+}
+
+namespace {
+
+Vec3 bearingOf(const Vec2& xy) { return Vec3(xy.x(), xy.y(), 1.0); }
+
+imu::ImuBias biasOf(const double* speed_bias) {
+  imu::ImuBias b;
+  b.gyro_radps = Eigen::Map<const Vec3>(speed_bias + 3);
+  b.accel_mps2 = Eigen::Map<const Vec3>(speed_bias + 6);
+  return b;
+}
+
+}  // namespace
+
+std::optional<double> SlidingWindow::triangulateTwoView(int64_t id, const Track& track) const {
+  const Frame* last = nullptr;
+  for (const auto& f : frames_) {
+    if (f.get() != track.anchor && f->observations.count(id)) last = f.get();
+  }
+  if (!last) return std::nullopt;
+  const SE3 T_ci_cj = (poseOf(track.anchor->pose) * calibration_.cam0.T_b_c).inverse() *
+                      poseOf(last->pose) * calibration_.cam0.T_b_c;
+  const Vec3 b_i = bearingOf(track.anchor->observations.at(id).xy);
+  const Vec3 d_j = T_ci_cj.rotation() * bearingOf(last->observations.at(id).xy);
+  const double cos_angle = b_i.dot(d_j) / (b_i.norm() * d_j.norm());
+  if (cos_angle > std::cos(params_.min_triangulation_angle_deg * EIGEN_PI / 180.0)) {
+    return std::nullopt;
+  }
+  // Closest points of the rays s b_i and o + u d_j (the midpoint method), s is the depth.
+  Eigen::Matrix<double, 3, 2> A;
+  A << b_i, -d_j;
+  const Vec2 su = A.colPivHouseholderQr().solve(T_ci_cj.translation());
+  return su[0];
+}
+
+void SlidingWindow::triangulate() {
+  for (auto& [id, t] : tracks_) {
+    if (t.has_depth) continue;
+    const Observation& o = t.anchor->observations.at(id);
+    std::optional<double> z;
+    if (o.xy_right) {
+      if (const auto st = triangulateStereo(o.xy, *o.xy_right, T_c1_c0_, f1_px_)) {
+        z = st->depth_m;
+      }
+    }
+    if (!z) z = triangulateTwoView(id, t);
+    if (z && *z > params_.min_depth_m && *z < params_.max_depth_m) {
+      t.inverse_depth = 1.0 / *z;
+      t.has_depth = true;
+    }
+  }
+}
+
+bool SlidingWindow::eligible(int64_t id, const Track& track) const {
+  if (!track.has_depth) return false;
+  int seen = 0;
+  for (const auto& f : frames_) seen += f->observations.count(id) ? 1 : 0;
+  return seen >= params_.min_track_frames;
+}
+
+std::pair<double, double> SlidingWindow::sigmas(int64_t id, const Track& track) const {
+  if (pixel_deviation_.mode == PixelDeviationMode::kFixed) {
+    return {pixel_deviation_.fixed_px, pixel_deviation_.fixed_px};
+  }
+  const Frame& a = *track.anchor;
+  const Observation& o = a.observations.at(id);
+  // A measurement the model cannot explain at all (no stereo solution, no later observation)
+  // gets the largest deviation.
+  double sigma1 = params_.max_sigma_px;
+  if (o.xy_right) {
+    if (const auto st = triangulateStereo(o.xy, *o.xy_right, T_c1_c0_, f1_px_)) {
+      sigma1 = st->sigma_px;  // eq. 15-17
+    }
+  }
+  double sigma2 = params_.max_sigma_px;
+  const auto anchor_it =
+      std::find_if(frames_.begin(), frames_.end(), [&](const auto& f) { return f.get() == &a; });
+  for (auto it = anchor_it + 1; it != frames_.end(); ++it) {
+    const auto next = (*it)->observations.find(id);
+    if (next == (*it)->observations.end()) continue;
+    // Eq. 18-20 from the anchor frame k to the next window frame that sees the feature, with the
+    // current estimate of the anchor's state and its gyro rate minus the gyro bias.
+    const NavState s = stateOf(a);
+    const CameraMotion motion =
+        cameraMotion(s.q_w_b, s.v_w_b, a.w_b_radps - s.bias_gyro_radps, calibration_.cam0.T_b_c);
+    const double dt_s = 1e-9 * static_cast<double>((*it)->t_ns - a.t_ns);
+    sigma2 = motionFieldSigmaPx(bearingOf(o.xy) / track.inverse_depth, motion, next->second.xy,
+                                dt_s, f0_px_);
+    break;
+  }
+  const auto clamp = [&](double s) {
+    return std::clamp(s, params_.min_sigma_px, params_.max_sigma_px);
+  };
+  return {clamp(sigma1), clamp(sigma2)};
+}
+
+std::vector<SlidingWindow::VisualResidual> SlidingWindow::visualResiduals(int64_t id, Track& track,
+                                                                          const Frame* skip) const {
+  const auto [sigma1, sigma2] = sigmas(id, track);
+  Frame& a = *track.anchor;
+  const Observation& oa = a.observations.at(id);
+  double* rho = &track.inverse_depth;
+  std::vector<VisualResidual> out;
+  if (oa.xy_right) {
+    VisualResidual r;
+    r.cost = std::make_unique<StereoAnchorFactor>(oa.xy, *oa.xy_right, T_c1_c0_, f1_px_ / sigma1);
+    r.blocks = {rho};
+    r.sigma_px = sigma1;
+    r.id = id;
+    r.frame = &a;
+    r.right = true;
+    r.stereo = true;
+    out.push_back(std::move(r));
+  }
+  const SE3& T_b_c0 = calibration_.cam0.T_b_c;
+  for (const auto& f : frames_) {
+    if (f.get() == &a || f.get() == skip) continue;
+    const auto it = f->observations.find(id);
+    if (it == f->observations.end()) continue;
+    const auto add = [&](const Vec2& xy, const SE3& T_b_cj, double f_px, bool right) {
+      VisualResidual r;
+      r.cost = std::make_unique<TwoFrameFactor>(oa.xy, xy, T_b_c0, T_b_cj, f_px / sigma2);
+      r.blocks = {a.pose, f->pose, rho};
+      r.sigma_px = sigma2;
+      r.id = id;
+      r.frame = f.get();
+      r.right = right;
+      out.push_back(std::move(r));
+    };
+    add(it->second.xy, T_b_c0, f0_px_, false);
+    if (it->second.xy_right) add(*it->second.xy_right, calibration_.cam1.T_b_c, f1_px_, true);
+  }
+  return out;
+}
+
+void SlidingWindow::optimize() {
+  SolveStats stats;
+  stats.frames = static_cast<int>(frames_.size());
+  stats.has_prior = prior_ != nullptr;
+  // Declared before the problem, which does not own them, so they outlive it.
+  std::vector<std::unique_ptr<ceres::CostFunction>> owned;
+  std::vector<VisualResidual> visual;
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  for (size_t k = 0; k < frames_.size(); ++k) {
+    Frame& f = *frames_[k];
+    problem.AddParameterBlock(f.pose, imu::kPoseSize, &pose_manifold_);
+    problem.AddParameterBlock(f.speed_bias, imu::kSpeedBiasSize);
+    if (k == 0) continue;
+    Frame& prev = *frames_[k - 1];
+    owned.push_back(std::make_unique<imu::ImuFactor>(f.imu_from_previous.get(), g_w_));
+    problem.AddResidualBlock(owned.back().get(), nullptr, prev.pose, prev.speed_bias, f.pose,
+                             f.speed_bias);
+  }
+  if (prior_) {
+    auto factor = std::make_unique<MarginalizationFactor>(prior_);
+    problem.AddResidualBlock(factor.get(), nullptr, factor->parameterBlocks());
+    owned.push_back(std::move(factor));
+  } else {
+    // The gauge (position and yaw) before the first marginalization; this also holds the
+    // oldest roll and pitch, which the initializer estimated.
+    problem.SetParameterBlockConstant(frames_.front()->pose);
+  }
+  std::vector<double> sigmas_px;
+  for (auto& [id, t] : tracks_) {
+    if (!eligible(id, t)) continue;
+    ++stats.features;
+    for (VisualResidual& r : visualResiduals(id, t)) {
+      problem.AddResidualBlock(r.cost.get(), &huber_, r.blocks);
+      sigmas_px.push_back(r.sigma_px);
+      ++(r.stereo ? stats.stereo_residuals : stats.temporal_residuals);
+      visual.push_back(std::move(r));
+    }
+  }
+  if (!sigmas_px.empty()) {
+    stats.median_sigma_px = median(sigmas_px);
+    stats.min_sigma_px = *std::min_element(sigmas_px.begin(), sigmas_px.end());
+    stats.max_sigma_px = *std::max_element(sigmas_px.begin(), sigmas_px.end());
+  }
+
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_SCHUR;
+  options.trust_region_strategy_type = ceres::DOGLEG;
+  options.max_num_iterations = params_.max_iterations;
+  options.num_threads = params_.num_threads;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  stats.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  stats.initial_cost = summary.initial_cost;
+  stats.final_cost = summary.final_cost;
+  for (auto& f : frames_) Eigen::Map<Quat>(f->pose + 3).normalize();
+
+  for (const VisualResidual& r : visual) {
+    Vec2 res;
+    r.cost->Evaluate(r.blocks.data(), res.data(), nullptr);
+    if (!(res.norm() <= params_.outlier_sigmas)) {
+      Frame& f = *r.frame;
+      const auto it = f.observations.find(r.id);
+      if (it == f.observations.end()) continue;
+      ++stats.outliers_removed;
+      if (r.right) {
+        it->second.xy_right.reset();
+      } else {
+        f.observations.erase(it);
+      }
+    }
+  }
+  for (auto& [id, t] : tracks_) {
+    if (!t.has_depth) continue;
+    const double z = 1.0 / t.inverse_depth;
+    if (!(z > params_.min_depth_m && z < params_.max_depth_m)) t.has_depth = false;
+  }
+  last_solve_ = stats;
+}
+
+void SlidingWindow::repropagate() {
+  for (size_t k = 1; k < frames_.size(); ++k) {
+    auto& pre = frames_[k]->imu_from_previous;
+    const imu::ImuBias bias = biasOf(frames_[k - 1]->speed_bias);
+    if (!imu::needsRepropagation(*pre, bias, imu_params_)) continue;
+    // A copy: the initializer's frames may share the pre-integration.
+    pre = std::make_shared<imu::Preintegration>(*pre);
+    pre->repropagate(bias);
+  }
+}
+
+void SlidingWindow::marginalizeOldest() {
+  MarginalizationBuilder builder;
+  for (size_t k = 0; k < frames_.size(); ++k) {
+    builder.addBlock({frames_[k]->pose, true, imu::kPoseSize}, k == 0);
+    builder.addBlock({frames_[k]->speed_bias, false, imu::kSpeedBiasSize}, k == 0);
+  }
+  Frame& oldest = *frames_[0];
+  Frame& second = *frames_[1];
+  builder.addResidual(std::make_unique<imu::ImuFactor>(second.imu_from_previous.get(), g_w_),
+                      nullptr, {oldest.pose, oldest.speed_bias, second.pose, second.speed_bias});
+  if (prior_) {
+    auto factor = std::make_unique<MarginalizationFactor>(prior_);
+    std::vector<double*> blocks = factor->parameterBlocks();
+    builder.addResidual(std::move(factor), nullptr, std::move(blocks));
+  }
+  // The newest frame leaves at the next slide if it is no keyframe: the prior must not hold it.
+  const Frame* skip = frames_.back()->keyframe ? nullptr : frames_.back().get();
+  for (auto& [id, t] : tracks_) {
+    if (t.anchor != &oldest || !eligible(id, t)) continue;
+    builder.addBlock({&t.inverse_depth, false, 1}, true);
+    for (VisualResidual& r : visualResiduals(id, t, skip)) {
+      builder.addResidual(std::move(r.cost),
+                          std::make_unique<ceres::HuberLoss>(params_.huber_sigmas),
+                          std::move(r.blocks));
+    }
+  }
+  prior_ = builder.marginalize();
+  removeFrame(0);
+  frames_.front()->imu_from_previous.reset();
+}
+
+void SlidingWindow::dropSecondNewest(const imu::ImuBuffer& imu) {
+  const size_t n = frames_.size();
+  const Frame& before = *frames_[n - 3];
+  Frame& newest = *frames_[n - 1];
+  // VINS-Fusion merges the dropped frame's IMU into the next interval; re-integrating from the
+  // raw samples is the same.
+  newest.imu_from_previous = std::make_shared<imu::Preintegration>(
+      imu.integrate(before.t_ns, newest.t_ns, biasOf(before.speed_bias), calibration_.imu));
+  removeFrame(n - 2);
+}
+
+NavState SlidingWindow::addFrame(int64_t t_ns, const frontend::FrameFeatures& features,
+                                 const imu::ImuBuffer& imu) {
+  if (frames_.empty()) throw std::logic_error("the sliding window is not initialized");
+  const Frame& last = *frames_.back();
+  if (t_ns <= last.t_ns) throw std::invalid_argument("frame time not after the window's newest");
+  auto pre = std::make_shared<imu::Preintegration>(
+      imu.integrate(last.t_ns, t_ns, biasOf(last.speed_bias), calibration_.imu));
+  // Predict with the pre-integrated deltas (Forster 2017 eq. 33).
+  const NavState s0 = stateOf(last);
+  const double T = pre->dtSeconds();
+  NavState predicted = s0;
+  predicted.t_ns = t_ns;
+  predicted.p_w_b = s0.p_w_b + s0.v_w_b * T + 0.5 * g_w_ * T * T + s0.q_w_b * pre->deltaP();
+  predicted.v_w_b = s0.v_w_b + g_w_ * T + s0.q_w_b * pre->deltaV();
+  predicted.q_w_b = (s0.q_w_b * pre->deltaQ()).normalized();
+  auto frame = makeFrame(t_ns, features, predicted, imu.at(t_ns).w_b_radps);
+  frame->imu_from_previous = std::move(pre);
+  frames_.push_back(std::move(frame));
+  registerTracks(*frames_.back());
+  triangulate();
+  optimize();
+  repropagate();
+  const NavState out = stateOf(*frames_.back());
+  if (!frames_[frames_.size() - 2]->keyframe) {
+    dropSecondNewest(imu);
+  } else if (static_cast<int>(frames_.size()) > params_.window_size) {
+    marginalizeOldest();
+  }
+  return out;
+}
+
+}  // namespace hvio::backend

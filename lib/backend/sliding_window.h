@@ -1,0 +1,138 @@
+// VINS-Fusion-like sliding-window stereo VIO back end: states of the window frames (pose and
+// speed-bias blocks), features as inverse depths in their anchor frame, IMU factors between
+// consecutive frames, the three stereo reprojection residuals weighted by a fixed or the paper's
+// dynamic pixel deviation (III.F), a Schur-complement prior from the marginalized frames.
+// README.md of this folder describes the factors, units and the slide.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <ceres/loss_function.h>
+
+#include "backend/backend_params.h"
+#include "backend/marginalization.h"
+#include "backend/pixel_deviation_params.h"
+#include "core/calibration.h"
+#include "core/measurements.h"
+#include "frontend/frame_features.h"
+#include "imu/imu_buffer.h"
+#include "imu/imu_params.h"
+#include "imu/pose_manifold.h"
+#include "init/window_frame.h"
+
+namespace hvio::backend {
+
+// Diagnostics of the last optimization (features.csv / run.json).
+struct SolveStats {
+  int frames = 0;
+  int features = 0;              // features with a depth that entered the solve
+  int stereo_residuals = 0;      // type 1: anchor left -> anchor right
+  int temporal_residuals = 0;    // type 2: anchor left -> a later frame's left or right
+  double median_sigma_px = 0.0;  // over all visual residuals of the solve
+  double min_sigma_px = 0.0;
+  double max_sigma_px = 0.0;
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  int outliers_removed = 0;  // observations dropped after the solve (> outlier_sigmas)
+  bool has_prior = false;    // a marginalization prior took part (else the oldest pose was held)
+};
+
+class SlidingWindow {
+ public:
+  // g_w: gravity in the world frame; imu_params: the thresholds for re-doing a pre-integration
+  // when the bias estimate moves.
+  SlidingWindow(const BackendParams& params, const PixelDeviationParams& pixel_deviation,
+                const Calibration& calibration, const Vec3& g_w,
+                const imu::ImuParams& imu_params = imu::ImuParams());
+  ~SlidingWindow();
+  SlidingWindow(const SlidingWindow&) = delete;
+  SlidingWindow& operator=(const SlidingWindow&) = delete;
+
+  // Seeds the window with initialized keyframes (in time order, states with biases from the
+  // initializer, imu_from_previous set for all but the first) and triangulates their features.
+  // Throws std::invalid_argument on fewer than 2 frames, unordered times or a missing
+  // pre-integration.
+  void initialize(std::vector<init::WindowFrame> keyframes);
+
+  // Adds the next frame (after the newest in time) with its front-end output: pre-integrates the
+  // IMU from the newest window frame using `imu` (which must cover oldestTimeNs() to t_ns),
+  // predicts the state, optimizes, then slides: if the previous newest frame was not a keyframe
+  // it is dropped and its IMU merged (VINS-Fusion MARGIN_SECOND_NEW), otherwise the oldest frame
+  // is marginalized once the window holds more than window_size frames (MARGIN_OLD). Returns the
+  // optimized state of the added frame. Throws std::logic_error before initialize() and
+  // std::invalid_argument on a time not after the newest frame.
+  NavState addFrame(int64_t t_ns, const frontend::FrameFeatures& features,
+                    const imu::ImuBuffer& imu);
+
+  int64_t oldestTimeNs() const;
+  const SolveStats& lastSolve() const { return last_solve_; }
+  // Current estimates of the window frames, oldest first.
+  std::vector<NavState> states() const;
+
+ private:
+  struct Observation {
+    Vec2 xy = Vec2::Zero();
+    std::optional<Vec2> xy_right;
+  };
+  struct Frame {
+    int64_t t_ns = 0;
+    bool keyframe = true;
+    double pose[imu::kPoseSize] = {0, 0, 0, 0, 0, 0, 1};
+    double speed_bias[imu::kSpeedBiasSize] = {};
+    Vec3 w_b_radps = Vec3::Zero();
+    std::shared_ptr<imu::Preintegration> imu_from_previous;
+    std::map<int64_t, Observation> observations;  // by feature id
+  };
+  struct Track {
+    Frame* anchor = nullptr;
+    double inverse_depth = 0.0;
+    bool has_depth = false;
+  };
+  struct VisualResidual;
+
+  static std::unique_ptr<Frame> makeFrame(int64_t t_ns, const frontend::FrameFeatures& features,
+                                          const NavState& state, const Vec3& w_b_radps);
+  NavState stateOf(const Frame& frame) const;
+  // Starts a track for every feature first seen in `frame` (the newest).
+  void registerTracks(Frame& frame);
+  // Removes frames_[index]: its tracks move to their next observation in the window with their
+  // depth, the ones seen nowhere else are forgotten.
+  void removeFrame(size_t index);
+  void triangulate();
+  // Depth in the anchor's left camera from its first and last observation, if the rays' angle
+  // allows.
+  std::optional<double> triangulateTwoView(int64_t id, const Track& track) const;
+  bool eligible(int64_t id, const Track& track) const;
+  // Pixel deviations of a track's type-1 and type-2 residuals (fixed, or paper eq. 15-20).
+  std::pair<double, double> sigmas(int64_t id, const Track& track) const;
+  // The visual residuals of an eligible track, observations in `skip` left out.
+  std::vector<VisualResidual> visualResiduals(int64_t id, Track& track,
+                                              const Frame* skip = nullptr) const;
+  void optimize();
+  void repropagate();
+  void marginalizeOldest();
+  void dropSecondNewest(const imu::ImuBuffer& imu);
+
+  BackendParams params_;
+  PixelDeviationParams pixel_deviation_;
+  Calibration calibration_;
+  Vec3 g_w_;
+  imu::ImuParams imu_params_;
+  double f0_px_;  // focal lengths (mean of fu, fv) converting sigma_px to normalized units
+  double f1_px_;
+  SE3 T_c1_c0_;
+  imu::PoseManifold pose_manifold_;
+  ceres::HuberLoss huber_;
+  std::deque<std::unique_ptr<Frame>> frames_;
+  std::map<int64_t, Track> tracks_;
+  std::shared_ptr<const MarginalizationPrior> prior_;
+  SolveStats last_solve_;
+};
+
+}  // namespace hvio::backend

@@ -1,0 +1,5 @@
+# Tests of hvio::backend.
+hvio_add_test(test_backend_factors SOURCES test_factors.cpp DEPENDS hvio::backend)
+hvio_add_test(test_pixel_deviation SOURCES test_pixel_deviation.cpp DEPENDS hvio::backend)
+hvio_add_test(test_marginalization SOURCES test_marginalization.cpp DEPENDS hvio::backend)
+hvio_add_test(test_backend_params SOURCES test_backend_params.cpp DEPENDS hvio::backend)
