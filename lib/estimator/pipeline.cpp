@@ -178,7 +178,7 @@ void Pipeline::tryInitialize() {
   {
     ScopedStageTimer timer(&record_.timing_ms, "backend");
     backend_ = std::make_unique<backend::SlidingWindow>(params_.backend, params_.pixel_deviation,
-                                                        calibration_, g_w_);
+                                                        calibration_, g_w_, params_.imu);
     backend_->initialize(std::move(init_window_));
   }
   init_window_.clear();

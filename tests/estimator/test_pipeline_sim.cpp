@@ -1,7 +1,7 @@
 // The whole estimator on a simulated vertical take-off over the helipad (12 s: 3 s at rest, a
-// slow rise to 0.8 m at 5 s, then a climb through the 1 m start height to 6 m at 9 s): the IMU-only phase, the
-// initialization and the sliding-window VIO, for the paper system and the VINS-Fusion-like
-// baseline, scored by the evaluator against the simulator's ground truth.
+// slow rise to 0.8 m at 5 s, then a climb through the 1 m start height to 6 m at 9 s): the IMU-only
+// phase, the initialization and the sliding-window VIO, for the paper system and the
+// VINS-Fusion-like baseline, scored by the evaluator against the simulator's ground truth.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -10,8 +10,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "eval/evaluate.h"
 #include "estimator/run.h"
+#include "eval/evaluate.h"
 #include "io/config.h"
 #include "sim/simulate.h"
 #include "test_utils.h"
