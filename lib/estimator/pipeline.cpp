@@ -82,7 +82,9 @@ void Pipeline::processReadyFrames() {
     if (pending_.empty()) throw std::logic_error("Pipeline: an IMU-only state without its frame");
     PendingFrame frame = std::move(pending_.front());
     pending_.pop_front();
+    const int64_t t_ns = frame.features.t_ns;
     processFrame(std::move(frame), state);
+    previous_frame_t_ns_ = t_ns;
   }
 }
 
@@ -130,7 +132,9 @@ void Pipeline::addToInitWindow(const frontend::FrameFeatures& features, const Na
   frame.t_ns = features.t_ns;
   frame.features = features;
   frame.state = state;
-  frame.w_b_radps = imu_buffer_.at(frame.t_ns).w_b_radps;
+  frame.w_b_radps = previous_frame_t_ns_ && imu_buffer_.covers(*previous_frame_t_ns_, frame.t_ns)
+                        ? imu_buffer_.meanRateRadps(*previous_frame_t_ns_, frame.t_ns)
+                        : imu_buffer_.at(frame.t_ns).w_b_radps;
   if (!init_window_.empty()) {
     frame.imu_from_previous = std::make_shared<imu::Preintegration>(imu_buffer_.integrate(
         init_window_.back().t_ns, frame.t_ns, biasOf(state), calibration_.imu));

@@ -12,6 +12,7 @@
 
 #include <deque>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "backend/sliding_window.h"
@@ -65,6 +66,7 @@ class Pipeline {
   ImuOnlyPhase imu_only_;
   imu::ImuBuffer imu_buffer_;
   std::deque<PendingFrame> pending_;
+  std::optional<int64_t> previous_frame_t_ns_;
   Stage stage_ = Stage::kImuOnly;
   std::vector<init::WindowFrame> init_window_;
   std::unique_ptr<backend::SlidingWindow> backend_;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/lie.h"
+#include "core/time.h"
 #include "imu/propagation.h"
 
 namespace hvio::imu {
@@ -43,6 +45,11 @@ Preintegration ImuBuffer::integrate(int64_t t0_ns, int64_t t1_ns, const ImuBias&
   }
   preintegration.add(at(t1_ns));
   return preintegration;
+}
+
+Vec3 ImuBuffer::meanRateRadps(int64_t t0_ns, int64_t t1_ns) const {
+  const Preintegration p = integrate(t0_ns, t1_ns, ImuBias(), ImuCalibration());
+  return logQuat(p.deltaQ()) / nsToSeconds(t1_ns - t0_ns);
 }
 
 void ImuBuffer::dropBefore(int64_t t_ns) {

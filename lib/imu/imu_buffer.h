@@ -31,6 +31,12 @@ class ImuBuffer {
   Preintegration integrate(int64_t t0_ns, int64_t t1_ns, const ImuBias& bias,
                            const ImuCalibration& noise) const;
 
+  // Mean raw angular rate over [t0_ns, t1_ns] (t0_ns < t1_ns, covered): the rotation vector of
+  // the integrated rotation divided by the time, bias not removed. This is the rotation a
+  // quantity measured over the interval sees (an image displacement between two frames), free of
+  // the rotor vibration that the rate at one instant carries.
+  Vec3 meanRateRadps(int64_t t0_ns, int64_t t1_ns) const;
+
   // Forgets the samples no longer needed for times >= t_ns (keeps the one at or before it).
   void dropBefore(int64_t t_ns);
 

@@ -2,6 +2,7 @@
 // pre-integration of the same samples done by hand, the coverage checks and dropping old samples.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "imu/analytic_trajectory.h"
@@ -59,6 +60,25 @@ TEST(ImuBuffer, IntegratesBetweenExactSampleTimes) {
   for (const ImuSample& sample : s) buffer.add(sample);
   const Preintegration got = buffer.integrate(s[3].t_ns, s[4].t_ns, ImuBias{}, ImuCalibration{});
   EXPECT_NEAR(got.dtSeconds(), 0.005, 1e-12);
+}
+
+// A constant rate plus a 50 Hz oscillation over a whole number of its periods: the mean rate is
+// the constant one, while the rate at an instant is off by up to the oscillation's amplitude.
+TEST(ImuBuffer, MeanRateAveragesAnOscillationOut) {
+  ImuBuffer buffer;
+  const Vec3 w_radps(0.2, -0.1, 0.3);
+  const double amplitude_radps = 0.5;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t_s = 0.0005 * k;  // 2 kHz: the mid-point rule follows the oscillation
+    ImuSample s;
+    s.t_ns = kT0Ns + k * 500'000;
+    s.w_b_radps = w_radps + Vec3::UnitX() * amplitude_radps * std::sin(2.0 * M_PI * 50.0 * t_s);
+    buffer.add(s);
+  }
+  // 0.1 s = 5 periods. Bound: the non-commutativity of the rotations (|w| * amplitude / (2 pi
+  // 50 Hz) ~ 6e-4 rad/s) and the mid-point error, 3e-3.
+  const Vec3 mean = buffer.meanRateRadps(kT0Ns + 100'000'000, kT0Ns + 200'000'000);
+  EXPECT_LT((mean - w_radps).norm(), 3e-3);
 }
 
 TEST(ImuBuffer, RejectsOutOfOrderAndUncoveredRequests) {
