@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The comparison behind the README's results table: simulate the scenarios, run the
 # VINS-Fusion-like baseline (pnp + fixed 1.5 px) and the paper system (homography + dynamic) on
-# each, evaluate, and write OUT/compare.md and OUT/compare.csv.
+# each (the full comparison also the two ablations), evaluate, and write OUT/compare.md and
+# OUT/compare.csv.
 #   scripts/compare.sh [--short] [OUT]    (default OUT: results/ or results-short/)
 # --short is what CI runs: the two take-off scenarios cut to 12 s.
 set -euo pipefail
@@ -34,5 +35,10 @@ if [ $short -eq 0 ]; then
   simulate vertical_lawn vertical_takeoff --set scene=lawn
   simulate long_flight long_flight
 fi
-"$hvio" -q compare "${datasets[@]}" --config configs/baseline.yaml --config configs/paper.yaml \
-  --out "$out"
+configs=(--config configs/baseline.yaml --config configs/paper.yaml)
+# The full comparison adds the two ablations, which separate the initializer's effect from the
+# pixel deviation's.
+if [ $short -eq 0 ]; then
+  configs+=(--config configs/homography_fixed.yaml --config configs/pnp_dynamic.yaml)
+fi
+"$hvio" -q compare "${datasets[@]}" "${configs[@]}" --out "$out"
