@@ -30,6 +30,7 @@ estimator:
     method: homography
     start_height_m: 1.0
     min_features: 30
+    min_pnp_points: 10
     homography_ransac_px: 1.0
     pnp_ransac_px: 2.0
     max_scale_deviation: 0.5

@@ -1,7 +1,5 @@
 #include "init/geometry.h"
 
-#include <unordered_map>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -37,6 +35,23 @@ std::optional<Vec3> triangulateStereo(const Vec2& xy_c0, const Vec2& xy_c1, cons
 std::optional<Vec3> triangulateFeature(const frontend::FeatureObservation& f, const SE3& T_c0_c1) {
   if (!f.right) return std::nullopt;
   return triangulateStereo(f.xy, f.right->xy, T_c0_c1);
+}
+
+void StereoMap::add(const frontend::FrameFeatures& frame, const SE3& T_w_c) {
+  for (const frontend::FeatureObservation& f : frame.features) {
+    if (p_w_.count(f.id)) continue;
+    if (const auto p = triangulateFeature(f, T_c0_c1_)) p_w_.emplace(f.id, T_w_c * *p);
+  }
+}
+
+void StereoMap::correspondences(const frontend::FrameFeatures& frame, std::vector<Vec3>* p_w,
+                                std::vector<Vec2>* xy) const {
+  for (const frontend::FeatureObservation& f : frame.features) {
+    const auto it = p_w_.find(f.id);
+    if (it == p_w_.end()) continue;
+    p_w->push_back(it->second);
+    xy->push_back(f.xy);
+  }
 }
 
 std::optional<PnpPose> solvePnp(const std::vector<Vec3>& p_w, const std::vector<Vec2>& xy_c,

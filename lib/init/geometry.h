@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -21,6 +22,23 @@ std::optional<Vec3> triangulateStereo(const Vec2& xy_c0, const Vec2& xy_c1, cons
 
 // Stereo-triangulated point of a feature in its left camera, if it has a right observation.
 std::optional<Vec3> triangulateFeature(const frontend::FeatureObservation& f, const SE3& T_c0_c1);
+
+// World points of the stereo features of keyframes (VINS-Fusion's triangulate): each feature
+// triangulated once, at the first keyframe where it has a right observation, at that keyframe's
+// camera pose.
+class StereoMap {
+ public:
+  explicit StereoMap(const SE3& T_c0_c1) : T_c0_c1_(T_c0_c1) {}
+
+  void add(const frontend::FrameFeatures& frame, const SE3& T_w_c);
+  // The map points the frame observes, and their normalized coordinates in it.
+  void correspondences(const frontend::FrameFeatures& frame, std::vector<Vec3>* p_w,
+                       std::vector<Vec2>* xy) const;
+
+ private:
+  SE3 T_c0_c1_;
+  std::unordered_map<int64_t, Vec3> p_w_;
+};
 
 struct PnpPose {
   SE3 T_c_w;  // camera pose: maps w-coordinates to camera coordinates

@@ -1,10 +1,12 @@
-// Paper III.B-E on a window of keyframes: for each consecutive pair the homography's rotation
-// and up-to-scale translation (eq. 2-5), scaled by the stereo PnP translation (eq. 6-8) and
-// chained from the first keyframe's IMU-only pose; then the gyroscope bias and the velocity of
-// every keyframe from the motion field of the plane (eq. 9-14).
+// Paper III.B-E on a window of keyframes: for each consecutive pair the homography's rotation,
+// up-to-scale translation and plane normal (eq. 2-5); the scale from the stereo PnP poses
+// (eq. 6-8); the chain from the first keyframe's IMU-only pose; then the gyroscope bias and the
+// velocity of every keyframe from the motion field of the plane (eq. 9-14).
 #include <algorithm>
 #include <cmath>
 #include <string>
+
+#include <spdlog/spdlog.h>
 
 #include "init/geometry.h"
 #include "init/homography.h"
@@ -31,8 +33,15 @@ InitResult failed(std::string why) {
   return r;
 }
 
-std::string pairName(size_t i) {
-  return "keyframes " + std::to_string(i) + "-" + std::to_string(i + 1) + ": ";
+// Median distance n_c^T p_c of the frame's stereo points to the plane through them.
+std::optional<double> stereoPlaneDistance(const frontend::FrameFeatures& frame, const Vec3& n_c,
+                                          const SE3& T_c0_c1) {
+  std::vector<double> d;
+  for (const frontend::FeatureObservation& f : frame.features) {
+    if (const auto p = triangulateFeature(f, T_c0_c1)) d.push_back(n_c.dot(*p));
+  }
+  if (d.empty()) return std::nullopt;
+  return median(d);
 }
 
 }  // namespace
@@ -40,17 +49,17 @@ std::string pairName(size_t i) {
 InitResult initializeHomography(const InitParams& params, const std::vector<WindowFrame>& window,
                                 const Calibration& calibration) {
   const SE3& T_b_c = calibration.cam0.T_b_c;
-  const SE3 T_c0_c1 = calibration.T_c0_c1();
   const double focal_px = calibration.cam0.model.fu();
   InitResult result;
-  std::vector<SE3> T_w_c{SE3(window[0].state.q_w_b, window[0].state.p_w_b) * T_b_c};
-  std::vector<Plane> planes;
-  std::vector<double> scales;
+  // Eq. 2-5 for every pair: rotation R_cj_ci, t_bar = t_ci_cj / d_i (OpenCV's t is t_cj_ci / d_i;
+  // eq. 7 is written for t_ci_cj = -R_cj_ci^T t_cj_ci) and the normal in camera i.
+  std::vector<PlaneMotion> motions;
+  std::vector<Vec3> t_bar_ci_cj;
   for (size_t i = 0; i + 1 < window.size(); ++i) {
-    const auto common = commonFeatures(window[i].features, window[i + 1].features);
+    const std::string pair = "keyframes " + std::to_string(i) + "-" + std::to_string(i + 1);
     std::vector<Vec2> xy_i;
     std::vector<Vec2> xy_j;
-    for (const auto& [a, b] : common) {
+    for (const auto& [a, b] : commonFeatures(window[i].features, window[i + 1].features)) {
       xy_i.push_back(a->xy);
       xy_j.push_back(b->xy);
     }
@@ -63,59 +72,62 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
     const auto h =
         estimateHomography(xy_i, xy_j, n_prior_ci, params.homography_ransac_px / focal_px,
                            params.min_features, &failure);
-    if (!h) return failed(pairName(i) + failure);
-    const PlaneMotion& m = h->motion();
+    if (!h) return failed(pair + ": " + failure);
+    motions.push_back(h->motion());
+    t_bar_ci_cj.push_back(-h->motion().R_cj_ci.transpose() * h->motion().t_over_d);
     result.homography_inliers += static_cast<int>(h->inliers.size());
     result.homography_indicator.insert(result.homography_indicator.end(), h->indicator.begin(),
                                        h->indicator.end());
     if (!result.chosen_solution.empty()) result.chosen_solution += ",";
     result.chosen_solution += std::to_string(h->chosen);
-
-    // Eq. 6-7: the stereo points of keyframe i and their observations at j give the metric pose
-    // of camera j. Expressed in camera i rather than the world, the T_w_bi T_b_c of eq. 6 drops
-    // out of eq. 7 and PnP returns T_cj_ci directly.
-    std::vector<Vec3> p_ci;
-    std::vector<Vec2> xy_cj;
-    std::vector<double> plane_distance_m;
-    for (size_t k : h->inliers) {
-      const auto p = triangulateFeature(*common[k].first, T_c0_c1);
-      if (!p) continue;
-      p_ci.push_back(*p);
-      xy_cj.push_back(common[k].second->xy);
-      plane_distance_m.push_back(m.n_ci.dot(*p));
-    }
-    const auto pnp = solvePnp(p_ci, xy_cj, params.pnp_ransac_px / focal_px, params.min_features);
-    if (!pnp) {
-      return failed(pairName(i) + "PnP failed on " + std::to_string(p_ci.size()) +
-                    " stereo points");
-    }
-    // OpenCV's t is t_cj_ci / d; eq. 7 is written for t_ci_cj = -R_cj_ci^T t_cj_ci.
-    const Vec3 t_bar_ci_cj = -m.R_cj_ci.transpose() * m.t_over_d;
-    const Vec3 t_hat_ci_cj = pnp->T_c_w.inverse().translation();
-    const double s = t_bar_ci_cj.dot(t_hat_ci_cj) / t_bar_ci_cj.squaredNorm();  // eq. 8
-    // With OpenCV's normalization s is the plane distance d of camera i, which the stereo points
-    // measure independently.
-    const double d_stereo_m = median(plane_distance_m);
-    if (!(std::isfinite(s) && s > 0.0) ||
-        std::abs(s - d_stereo_m) > params.max_scale_deviation * d_stereo_m) {
-      return failed(pairName(i) + "scale " + std::to_string(s) +
-                    " m is not the stereo plane distance " + std::to_string(d_stereo_m) + " m");
-    }
-    scales.push_back(s);
-    planes.push_back({m.n_ci, s});
-    T_w_c.push_back(T_w_c[i] * SE3(Mat3(m.R_cj_ci.transpose()), Vec3(s * t_bar_ci_cj)));  // eq. 6
   }
-  result.scale = median(scales);
+
+  // Eq. 6-8. PnP against the stereo points gives the metric camera poses T_w_c (eq. 6's T_w_cj;
+  // the T_w_bi it is related to is the PnP estimate of keyframe i), so eq. 7's
+  // t_hat_i = R_ci_w (t_w_cj - t_w_ci). The pairs' plane distances are not independent: d_j =
+  // d_i - n_ci^T t_ci_cj = d_i (1 - n_ci^T t_bar_i), so t_ci_cj = s c_i t_bar_i with one scale
+  // s = d_0 and c_0 = 1, c_j = c_i (1 - n_ci^T t_bar_i). Eq. 8 stacked over the window's pairs
+  // solves this s: a keyframe step of a few centimetres against PnP positions good to ~1-2 cm
+  // leaves a single pair's s uncertain by tens of percent.
+  std::string failure;
+  const auto T_w_c_pnp = pnpCameraPoses(params, window, calibration, &failure);
+  if (!T_w_c_pnp) return failed("scale: " + failure);
+  std::vector<double> c{1.0};
+  double numerator = 0.0;
+  double denominator = 0.0;
+  for (size_t i = 0; i < motions.size(); ++i) {
+    const SE3& T_w_ci = (*T_w_c_pnp)[i];
+    const Vec3 t_hat = T_w_ci.inverse() * (*T_w_c_pnp)[i + 1].translation();  // eq. 7
+    const Vec3 a = c[i] * t_bar_ci_cj[i];
+    numerator += a.dot(t_hat);
+    denominator += a.squaredNorm();
+    c.push_back(c[i] * (1.0 - motions[i].n_ci.dot(t_bar_ci_cj[i])));
+  }
+  const double s = numerator / denominator;  // eq. 8
+  const auto d_stereo_m =
+      stereoPlaneDistance(window[0].features, motions[0].n_ci, calibration.T_c0_c1());
+  // With OpenCV's normalization s is keyframe 0's distance to the plane, which its stereo
+  // points measure independently.
+  if (!(std::isfinite(s) && s > 0.0 && d_stereo_m &&
+        std::abs(s - *d_stereo_m) <= params.max_scale_deviation * *d_stereo_m)) {
+    return failed("scale " + std::to_string(s) + " m is not the stereo plane distance " +
+                  (d_stereo_m ? std::to_string(*d_stereo_m) + " m" : "(no stereo points)"));
+  }
+  result.scale = s;
+  spdlog::debug("homography init: scale {:.3f} m (stereo plane distance {:.3f} m)", s, *d_stereo_m);
+
+  std::vector<SE3> T_w_c{SE3(window[0].state.q_w_b, window[0].state.p_w_b) * T_b_c};
+  std::vector<Plane> planes;
+  for (size_t i = 0; i < motions.size(); ++i) {
+    const Mat3 R_ci_cj = motions[i].R_cj_ci.transpose();
+    T_w_c.push_back(T_w_c[i] * SE3(R_ci_cj, Vec3(s * c[i] * t_bar_ci_cj[i])));  // eq. 6
+    planes.push_back({motions[i].n_ci, s * c[i]});
+  }
+  // The last keyframe has no next one: its plane is the previous pair's moved into its camera.
+  planes.push_back({motions.back().R_cj_ci * motions.back().n_ci, s * c.back()});
 
   const std::vector<SE3> T_w_b = bodyPoses(T_w_c, T_b_c);
   const Vec3 bias_gyro = gyroBiasOfPoses(T_w_b, window);
-
-  // The last keyframe has no next one: its plane is the previous pair's moved into its camera
-  // (n_cj = R_cj_ci n_ci, d_j = d_i - n_ci^T t_ci_cj).
-  const SE3 T_ci_cj = T_w_c[T_w_c.size() - 2].inverse() * T_w_c.back();
-  const Plane& last = planes.back();
-  planes.push_back(
-      {T_ci_cj.rotation().transpose() * last.n_c, last.d_m - last.n_c.dot(T_ci_cj.translation())});
   std::vector<Vec3> v_w_b;
   for (size_t k = 0; k < window.size(); ++k) {
     std::vector<FeatureVelocity> features;

@@ -12,6 +12,7 @@ InitParams loadInitParams(const ConfigSection& section) {
       "method", {{"homography", InitMethod::kHomography}, {"pnp", InitMethod::kPnp}}, &p.method);
   section.get("start_height_m", &p.start_height_m);
   section.get("min_features", &p.min_features);
+  section.get("min_pnp_points", &p.min_pnp_points);
   section.get("homography_ransac_px", &p.homography_ransac_px);
   section.get("pnp_ransac_px", &p.pnp_ransac_px);
   section.get("max_scale_deviation", &p.max_scale_deviation);
@@ -20,6 +21,7 @@ InitParams loadInitParams(const ConfigSection& section) {
   if (!(p.start_height_m >= 0.0)) throw section.error("start_height_m", "must be >= 0");
   // Four correspondences determine a homography and a PnP pose; fewer cannot be checked.
   if (p.min_features < 4) throw section.error("min_features", "must be >= 4");
+  if (p.min_pnp_points < 4) throw section.error("min_pnp_points", "must be >= 4");
   if (!(p.homography_ransac_px > 0.0)) throw section.error("homography_ransac_px", "must be > 0");
   if (!(p.pnp_ransac_px > 0.0)) throw section.error("pnp_ransac_px", "must be > 0");
   if (!(p.max_scale_deviation > 0.0)) throw section.error("max_scale_deviation", "must be > 0");

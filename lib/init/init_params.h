@@ -12,9 +12,13 @@ struct InitParams {
   // Initialization starts when the body is this high above its start (paper III.C: "a pre-set
   // height, normally less than 3 m"); before that the estimator is IMU-only.
   double start_height_m = 1.0;
-  // Fewer features common to two keyframes (homography), or fewer 3D-2D pairs (PnP): the
-  // initialization fails and the estimator stays IMU-only (paper III.C, last paragraph).
+  // Fewer features common to two keyframes: the homography initialization fails and the
+  // estimator stays IMU-only (paper III.C, last paragraph).
   int min_features = 30;
+  // Fewer stereo-triangulated points seen in the next keyframe (or PnP inliers): PnP fails, for
+  // both methods. Stereo matches are fewer than tracks (on the simulated helipad 12-25 of 150
+  // during the climb); VINS-Fusion accepts 4, 10 keeps one outlier from deciding the pose.
+  int min_pnp_points = 10;
   // RANSAC thresholds in pixels of cam0; divided by its focal length for the normalized
   // coordinates the estimation works in. The front end's tracks are within ~0.5 px of the truth
   // (lib/frontend figures), so 1 px keeps them and rejects off-plane points and bad tracks.

@@ -28,8 +28,8 @@ struct InitResult {
   // Homography: the index (into cv::decomposeHomographyMat's four) chosen by eq. 5 for each
   // keyframe pair, oldest first, comma-separated ("1,1,0,..."); "pnp" for PnP.
   std::string chosen_solution;
-  // Homography: the median over the keyframe pairs of eq. 8's s, which with OpenCV's
-  // normalization (t / d) is camera i's distance to the ground plane in metres; 1 for PnP.
+  // Homography: eq. 8's s, stacked over the window's pairs, which with OpenCV's normalization
+  // (t / d) is the first keyframe's camera distance to the ground plane in metres; 1 for PnP.
   double scale = 0.0;
   int homography_inliers = 0;                // summed over the keyframe pairs
   std::vector<double> homography_indicator;  // eq. 21 of every inlier, normalized units

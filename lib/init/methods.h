@@ -2,6 +2,8 @@
 // and the steps they share.
 #pragma once
 
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "init/initializer.h"
@@ -16,6 +18,13 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
 // IMU-propagated velocities.
 InitResult initializePnp(const InitParams& params, const std::vector<WindowFrame>& window,
                          const Calibration& calibration);
+
+// The PnP chain's camera poses T_w_c of every keyframe (the first at its IMU-only pose), or
+// nullopt with *failure set.
+std::optional<std::vector<SE3>> pnpCameraPoses(const InitParams& params,
+                                               const std::vector<WindowFrame>& window,
+                                               const Calibration& calibration,
+                                               std::string* failure);
 
 // Body poses T_w_b = T_w_c T_b_c^-1 of the camera poses.
 std::vector<SE3> bodyPoses(const std::vector<SE3>& T_w_c, const SE3& T_b_c);

@@ -19,6 +19,7 @@ TEST(InitParams, DefaultsAreTheDefaultConfigs) {
   EXPECT_EQ(file.method, code.method);
   EXPECT_EQ(file.start_height_m, code.start_height_m);
   EXPECT_EQ(file.min_features, code.min_features);
+  EXPECT_EQ(file.min_pnp_points, code.min_pnp_points);
   EXPECT_EQ(file.homography_ransac_px, code.homography_ransac_px);
   EXPECT_EQ(file.pnp_ransac_px, code.pnp_ransac_px);
   EXPECT_EQ(file.max_scale_deviation, code.max_scale_deviation);
@@ -31,8 +32,9 @@ TEST(InitParams, DefaultsAreTheDefaultConfigs) {
 
 TEST(InitParams, BadValuesNameTheKey) {
   for (const std::string key :
-       {"start_height_m: -1", "min_features: 3", "homography_ransac_px: 0", "pnp_ransac_px: -2",
-        "max_scale_deviation: 0", "velocity_huber_px_per_s: 0", "min_velocity_features: 1"}) {
+       {"start_height_m: -1", "min_features: 3", "min_pnp_points: 2", "homography_ransac_px: 0",
+        "pnp_ransac_px: -2", "max_scale_deviation: 0", "velocity_huber_px_per_s: 0",
+        "min_velocity_features: 1"}) {
     const std::string name = key.substr(0, key.find(':'));
     const InputError e = test::expectInputError([&] { load("estimator: {init: {" + key + "}}"); });
     EXPECT_NE(std::string(e.what()).find("estimator.init." + name), std::string::npos) << e.what();

@@ -41,14 +41,9 @@ InitParams params(InitMethod method) {
   return p;
 }
 
-// Camera heights above the plane at the keyframes i of the pairs, for eq. 8's scale.
-double medianPairPlaneDistance(const test::SyntheticWindow& s) {
-  std::vector<double> d;
-  for (size_t i = 0; i + 1 < s.truth.size(); ++i) {
-    d.push_back((SE3(s.truth[i].q_w_b, s.truth[i].p_w_b) * s.calib.cam0.T_b_c).translation().z());
-  }
-  std::sort(d.begin(), d.end());
-  return d[d.size() / 2];
+// Eq. 8's scale: keyframe 0's camera distance to the ground plane z = 0.
+double firstPlaneDistance(const test::SyntheticWindow& s) {
+  return (SE3(s.truth[0].q_w_b, s.truth[0].p_w_b) * s.calib.cam0.T_b_c).translation().z();
 }
 
 TEST(HomographyInitializer, NoiseFreeRecoversPosesScaleAndVelocities) {
@@ -69,7 +64,7 @@ TEST(HomographyInitializer, NoiseFreeRecoversPosesScaleAndVelocities) {
   // (jerk ~0.4 rad/s^3: ~dt^3 x 0.4 / 12 ~ 4e-9 rad per 5 ms step, 40 steps per 0.2 s pair):
   // up to ~1e-6 rad/s.
   EXPECT_LT(r.bias.gyro_radps.norm(), 1e-6);
-  EXPECT_NEAR(r.scale, medianPairPlaneDistance(s), 1e-6);
+  EXPECT_NEAR(r.scale, firstPlaneDistance(s), 1e-6);
   EXPECT_EQ(r.homography_inliers, static_cast<int>(r.homography_indicator.size()));
   EXPECT_EQ(std::count(r.chosen_solution.begin(), r.chosen_solution.end(), ','),
             static_cast<long>(s.window.size()) - 2);
@@ -111,7 +106,7 @@ TEST(HomographyInitializer, HalfPixelNoise) {
       "homography, 0.5 px: max errors %.3f m, %.4f rad, %.3f m/s; bias %.4f rad/s; scale %.3f "
       "(truth %.3f)\n",
       e.position_m, e.rotation_rad, e.velocity_mps, r.bias.gyro_radps.norm(), r.scale,
-      medianPairPlaneDistance(s));
+      firstPlaneDistance(s));
   // Per pair (test_homography): rotation ~2e-3 rad one sigma (measured up to 7e-3), translation
   // ~1 cm. The pair errors are correlated (the rotation-translation ambiguity lies along the
   // same climb direction for every pair), so they add up nearly linearly over the 9 pairs:
@@ -127,7 +122,9 @@ TEST(HomographyInitializer, HalfPixelNoise) {
   EXPECT_LT(e.velocity_mps, 0.3);
   // Gyro bias from rotations good to ~5e-3 rad per 0.2 s pair, averaged over 9: ~1e-2 rad/s.
   EXPECT_LT(r.bias.gyro_radps.norm(), 0.03);
-  EXPECT_NEAR(r.scale, medianPairPlaneDistance(s), 0.1 * medianPairPlaneDistance(s));
+  // Eq. 8 stacked over 9 pairs of 0.23-0.4 m steps against PnP positions good to a few cm
+  // (PnpInitializer.HalfPixelNoiseAndGyroBias): ~2-3 % of scale; bound 10 %.
+  EXPECT_NEAR(r.scale, firstPlaneDistance(s), 0.1 * firstPlaneDistance(s));
   // Eq. 21 of inliers is below the RANSAC threshold (1 px).
   for (double ind : r.homography_indicator) EXPECT_LT(ind, 1.0 / s.calib.cam0.model.fu());
 }
@@ -205,12 +202,12 @@ TEST(MotionField, RecoversTheVelocityDespiteOutliers) {
 TEST(Initializers, FailOnTooFewFeaturesOrNoStereo) {
   test::SyntheticWindow s = test::makeSyntheticWindow({});
   std::vector<WindowFrame> few = s.window;
-  few[4].features.features.resize(20);
+  few[4].features.features.resize(8);
   for (InitMethod method : {InitMethod::kHomography, InitMethod::kPnp}) {
     const InitResult r = initialize(params(method), few, s.calib, kGravity);
     EXPECT_FALSE(r.success);
     EXPECT_TRUE(r.states.empty());
-    EXPECT_NE(r.failure.find("20"), std::string::npos) << r.failure;
+    EXPECT_NE(r.failure.find(" 8 "), std::string::npos) << r.failure;
   }
   for (WindowFrame& f : s.window) {
     for (auto& obs : f.features.features) obs.right.reset();

@@ -1,0 +1,253 @@
+// Both initializers end to end on simulated take-offs (lib/sim): the front end over every
+// frame, the IMU-only phase as lib/estimator runs it (static alignment on the first second,
+// then dead reckoning), the window of the first ten keyframes after the IMU-only height reached
+// start_height_m, and the initialized states against the simulator's truth expressed in the
+// IMU-only world (the truth moved to the alignment's origin and rotated by its yaw, so that
+// the alignment's tilt and the dead-reckoning drift show as error, as they do in a run).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "core/time.h"
+#include "frontend/feature_tracker.h"
+#include "imu/imu_buffer.h"
+#include "imu/propagation.h"
+#include "imu/static_alignment.h"
+#include "init/initializer.h"
+#include "io/asl_files.h"
+#include "io/asl_reader.h"
+#include "sim/simulate.h"
+#include "test_utils.h"
+
+namespace hvio::init {
+namespace {
+
+constexpr size_t kWindowSize = 10;
+
+struct SimWindow {
+  Calibration calib;
+  std::vector<WindowFrame> window;
+  std::vector<NavState> truth;       // per window frame, in the IMU-only world
+  int64_t t0_ns = 0;                 // first IMU sample
+  std::vector<Vec3> w_mean_b_radps;  // per window frame: mean raw rate over the last frame period
+};
+
+SimWindow buildWindow(const test::TempDir& tmp, const std::string& scenario,
+                      const std::string& scene, double duration_s) {
+  const Config cfg =
+      Config::fromFile("configs/sim/" + scenario + ".yaml",
+                       {"duration_s=" + std::to_string(duration_s), "seed=3", "scene=" + scene});
+  const sim::SimParams sim_params = sim::loadSimParams(cfg.root());
+  cfg.checkAllKeysUsed();
+  const std::string dir = tmp / scenario;
+  sim::simulate(sim_params, dir);
+
+  AslDataset dataset(dir);
+  SimWindow out;
+  out.calib = dataset.calibration();
+  frontend::FeatureTracker tracker(frontend::FrontendParams(), out.calib);
+  std::vector<ImuSample> imu;
+  std::vector<frontend::FrameFeatures> keyframes;
+  while (auto m = dataset.next()) {
+    if (const auto* s = std::get_if<ImuSample>(&*m)) imu.push_back(*s);
+    if (const auto* frame = std::get_if<StereoFrame>(&*m)) {
+      frontend::FrameFeatures features = tracker.process(*frame);
+      if (features.stats.keyframe) keyframes.push_back(std::move(features));
+    }
+  }
+  // IMU-only phase (lib/estimator/imu_only_phase.cpp): every camera time is an IMU time.
+  const imu::ImuParams imu_params;
+  imu::StaticAligner aligner(imu_params);
+  size_t n = 0;
+  while (!aligner.add(imu[n])) ++n;
+  const imu::StaticAlignment alignment = aligner.align();
+  imu::ImuPropagator propagator(alignment.state, imu.front(), Vec3(0, 0, -imu_params.gravity_mps2));
+  out.t0_ns = imu.front().t_ns;
+  const int64_t frame_period_ns = std::llround(1e9 / out.calib.cam0.rate_hz);
+  imu::ImuBuffer buffer;
+  buffer.add(imu.front());
+  std::map<int64_t, NavState> imu_only{{imu.front().t_ns, propagator.state()}};
+  for (size_t k = 1; k < imu.size(); ++k) {
+    propagator.propagate(imu[k]);
+    buffer.add(imu[k]);
+    imu_only[imu[k].t_ns] = propagator.state();
+  }
+  std::map<int64_t, NavState> truth;
+  for (const NavState& s : readStateCsv(dataset.layout().groundTruth() + "/data.csv").states) {
+    truth[s.t_ns] = s;
+  }
+  const NavState& truth0 = truth.at(imu.front().t_ns);
+  const Mat3 M =
+      alignment.state.q_w_b.toRotationMatrix() * truth0.q_w_b.toRotationMatrix().transpose();
+  const Quat q_yaw(Eigen::AngleAxisd(std::atan2(M(1, 0), M(0, 0)), Vec3::UnitZ()));
+  for (const frontend::FrameFeatures& kf : keyframes) {
+    const NavState& state = imu_only.at(kf.t_ns);
+    if (out.window.empty() && state.p_w_b.z() < InitParams().start_height_m) continue;
+    WindowFrame f;
+    f.t_ns = kf.t_ns;
+    f.features = kf;
+    f.state = state;
+    f.w_b_radps = buffer.at(kf.t_ns).w_b_radps;
+    // The mean rate over the frame interval the front end's velocity is a finite difference
+    // over (the rotor vibration averages out of the image velocity but not out of the raw rate).
+    const imu::Preintegration last_frame =
+        buffer.integrate(kf.t_ns - frame_period_ns, kf.t_ns, imu::ImuBias(), out.calib.imu);
+    out.w_mean_b_radps.push_back(logQuat(last_frame.deltaQ()) / last_frame.dtSeconds());
+    if (!out.window.empty()) {
+      imu::ImuBias bias{state.bias_gyro_radps, state.bias_accel_mps2};
+      f.imu_from_previous = std::make_shared<imu::Preintegration>(
+          buffer.integrate(out.window.back().t_ns, kf.t_ns, bias, out.calib.imu));
+    }
+    out.window.push_back(f);
+    NavState t = truth.at(kf.t_ns);
+    t.p_w_b = q_yaw * (t.p_w_b - truth0.p_w_b);
+    t.q_w_b = q_yaw * t.q_w_b;
+    t.v_w_b = q_yaw * t.v_w_b;
+    out.truth.push_back(t);
+    if (out.window.size() == kWindowSize) break;
+  }
+  return out;
+}
+
+struct Rmse {
+  double position_m = 0.0;
+  double relative_position_m = 0.0;  // of p_k - p_0: the visual chain without frame 0's drift
+  double velocity_mps = 0.0;
+  double rotation_deg = 0.0;
+  double max_pair_rotation_deg = 0.0;  // worst relative rotation error of consecutive frames
+};
+
+Rmse rmse(const std::vector<NavState>& estimate, const std::vector<NavState>& truth) {
+  Rmse r;
+  const Vec3 offset0 = estimate[0].p_w_b - truth[0].p_w_b;
+  for (size_t k = 0; k < truth.size(); ++k) {
+    const Vec3 dp = estimate[k].p_w_b - truth[k].p_w_b;
+    r.position_m += dp.squaredNorm();
+    r.relative_position_m += (dp - offset0).squaredNorm();
+    r.velocity_mps += (estimate[k].v_w_b - truth[k].v_w_b).squaredNorm();
+    r.rotation_deg += logQuat(estimate[k].q_w_b.conjugate() * truth[k].q_w_b).squaredNorm();
+    if (k == 0) continue;
+    const Quat q_est = estimate[k - 1].q_w_b.conjugate() * estimate[k].q_w_b;
+    const Quat q_true = truth[k - 1].q_w_b.conjugate() * truth[k].q_w_b;
+    r.max_pair_rotation_deg = std::max(r.max_pair_rotation_deg,
+                                       logQuat(q_est.conjugate() * q_true).norm() * 180.0 / M_PI);
+  }
+  const double n = static_cast<double>(truth.size());
+  r.position_m = std::sqrt(r.position_m / n);
+  r.relative_position_m = std::sqrt(r.relative_position_m / n);
+  r.velocity_mps = std::sqrt(r.velocity_mps / n);
+  r.rotation_deg = std::sqrt(r.rotation_deg / n) * 180.0 / M_PI;
+  return r;
+}
+
+void print(const char* name, const std::string& label, const Rmse& r) {
+  std::printf(
+      "%s %-11s RMSE position %.3f m (relative to frame 0 %.3f m), velocity %.3f m/s, "
+      "rotation %.2f deg (worst keyframe pair %.2f deg)\n",
+      name, label.c_str(), r.position_m, r.relative_position_m, r.velocity_mps, r.rotation_deg,
+      r.max_pair_rotation_deg);
+}
+
+struct Measured {
+  InitResult homography;
+  InitResult pnp;
+  Rmse imu_only;
+  Rmse homography_rmse;
+  Rmse homography_mean_rate_rmse;
+  Rmse pnp_rmse;
+};
+
+Measured measure(const std::string& scenario, const std::string& scene, double duration_s) {
+  const test::TempDir tmp;
+  const SimWindow w = buildWindow(tmp, scenario, scene, duration_s);
+  EXPECT_EQ(w.window.size(), kWindowSize);
+  Measured m;
+  if (w.window.size() != kWindowSize) return m;
+  const std::string label = scenario + "/" + scene;
+  std::printf("%s: window %.2f-%.2f s after the start, %zu-%zu features per keyframe\n",
+              label.c_str(), nsToSeconds(w.window.front().t_ns - w.t0_ns),
+              nsToSeconds(w.window.back().t_ns - w.t0_ns),
+              w.window.front().features.features.size(), w.window.back().features.features.size());
+  std::vector<NavState> input;
+  for (const WindowFrame& f : w.window) input.push_back(f.state);
+  m.imu_only = rmse(input, w.truth);
+  print(label.c_str(), "imu-only", m.imu_only);
+  const Vec3 g_w(0, 0, -9.81);
+  InitParams params;
+  params.method = InitMethod::kHomography;
+  m.homography = initialize(params, w.window, w.calib, g_w);
+  std::vector<WindowFrame> mean_rate = w.window;
+  for (size_t k = 0; k < mean_rate.size(); ++k) mean_rate[k].w_b_radps = w.w_mean_b_radps[k];
+  const InitResult homography_mean_rate = initialize(params, mean_rate, w.calib, g_w);
+  EXPECT_TRUE(homography_mean_rate.success) << homography_mean_rate.failure;
+  if (homography_mean_rate.success) {
+    m.homography_mean_rate_rmse = rmse(homography_mean_rate.states, w.truth);
+    print(label.c_str(), "homography (gyro rate averaged over the last frame period)",
+          m.homography_mean_rate_rmse);
+  }
+  params.method = InitMethod::kPnp;
+  m.pnp = initialize(params, w.window, w.calib, g_w);
+  EXPECT_TRUE(m.homography.success) << m.homography.failure;
+  EXPECT_TRUE(m.pnp.success) << m.pnp.failure;
+  if (m.homography.success) {
+    m.homography_rmse = rmse(m.homography.states, w.truth);
+    print(label.c_str(), "homography", m.homography_rmse);
+    std::printf("%s homography: scale %.3f m, chosen %s, %d inliers, %d IMU velocities\n",
+                label.c_str(), m.homography.scale, m.homography.chosen_solution.c_str(),
+                m.homography.homography_inliers, m.homography.imu_velocity_frames);
+  }
+  if (m.pnp.success) {
+    m.pnp_rmse = rmse(m.pnp.states, w.truth);
+    print(label.c_str(), "pnp", m.pnp_rmse);
+  }
+  return m;
+}
+
+// Absolute bounds, the same for every take-off (RMSE over the 10-keyframe window; the positions
+// relative to frame 0, whose error is the IMU-only drift both methods start from).
+// Homography: per pair, ~100-150 features tracked to 0.15 px median / 1.3 px 95 % (lib/frontend
+// figures) fit H to ~1e-4 and the decomposition divides that by the step over the depth,
+// |t| / d ~ 0.05-0.1 at keyframes 0.05-0.1 s apart: ~0.1-0.3 degrees per pair, correlated along
+// the climb (test_homography), so up to ~9 x 0.3 = 2.7 degrees: bound 4 degrees. Positions:
+// ~1 m travelled in the window with < 5 % scale error and < 0.07 rad of attitude error:
+// < 0.1 m; bound 0.15 m. Velocity from the raw gyro rate: the rotor vibration's rate (up to
+// 2e-4 rad x 2 pi x 61 Hz = 0.08 rad/s) averages out of the 50 ms finite-difference image
+// velocity but not out of the instantaneous rate, which at 1-2.6 m depth is up to 0.2 m/s of
+// unmodelled motion, plus the attitude and plane errors (< 0.1 m/s): bound 0.5 m/s; with the
+// rate averaged over that frame period the vibration term goes: bound 0.25 m/s.
+// PnP: 12-150 stereo points per keyframe (12-25 on the helipad, where KLT finds few stereo
+// matches) at 0.2 px median / 0.8 px 95 % stereo error, each pose solved against points
+// triangulated at the previous poses, so the errors accumulate: bound 5 degrees and 0.25 m.
+void expectAccurate(const Measured& m) {
+  ASSERT_TRUE(m.homography.success && m.pnp.success);
+  EXPECT_LT(m.homography_rmse.rotation_deg, 4.0);
+  EXPECT_LT(m.homography_rmse.relative_position_m, 0.15);
+  EXPECT_LT(m.homography_rmse.velocity_mps, 0.5);
+  EXPECT_LT(m.homography_mean_rate_rmse.velocity_mps, 0.25);
+  EXPECT_LT(m.pnp_rmse.rotation_deg, 5.0);
+  EXPECT_LT(m.pnp_rmse.relative_position_m, 0.25);
+  // The world frame is kept: frame 0 keeps its IMU-only pose in both.
+  EXPECT_EQ(m.homography.states[0].p_w_b, m.pnp.states[0].p_w_b);
+}
+
+TEST(InitOnSimulation, VerticalTakeoffHelipad) {
+  expectAccurate(measure("vertical_takeoff", "helipad", 7.0));
+}
+
+TEST(InitOnSimulation, VerticalTakeoffAsphalt) {
+  expectAccurate(measure("vertical_takeoff", "asphalt", 7.0));
+}
+
+TEST(InitOnSimulation, ObliqueTakeoffHelipad) {
+  expectAccurate(measure("oblique_takeoff", "helipad", 6.0));
+}
+
+TEST(InitOnSimulation, ObliqueTakeoffLawn) {
+  expectAccurate(measure("oblique_takeoff", "lawn", 6.0));
+}
+
+}  // namespace
+}  // namespace hvio::init
