@@ -24,8 +24,8 @@ struct InitParams {
   // (lib/frontend figures), so 1 px keeps them and rejects off-plane points and bad tracks.
   double homography_ransac_px = 1.0;
   double pnp_ransac_px = 2.0;
-  // A keyframe pair's scale (eq. 8, the plane distance in metres) farther than this fraction
-  // from the stereo plane distance (median over the triangulated points) is absurd: failure.
+  // Eq. 8's scale (the first keyframe's plane distance in metres) farther than this fraction
+  // from the distance its stereo points measure (their median) is absurd: failure.
   double max_scale_deviation = 0.5;
   // Motion-field velocity (eq. 9-14): Huber threshold on the normalized velocity residual, in
   // pixels per second (the front end's finite-difference velocity has ~0.15 px / 0.05 s = 3
