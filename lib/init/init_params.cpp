@@ -12,6 +12,7 @@ InitParams loadInitParams(const ConfigSection& section) {
       "method", {{"homography", InitMethod::kHomography}, {"pnp", InitMethod::kPnp}}, &p.method);
   section.get("start_height_m", &p.start_height_m);
   section.get("min_features", &p.min_features);
+  section.get("min_pnp_points", &p.min_pnp_points);
   section.get("homography_ransac_px", &p.homography_ransac_px);
   section.get("pnp_ransac_px", &p.pnp_ransac_px);
   section.get("max_scale_deviation", &p.max_scale_deviation);
@@ -20,6 +21,7 @@ InitParams loadInitParams(const ConfigSection& section) {
   section.require("start_height_m", p.start_height_m >= 0.0, "must be >= 0");
   // Four correspondences determine a homography and a PnP pose; fewer cannot be checked.
   section.require("min_features", p.min_features >= 4, "must be >= 4");
+  section.require("min_pnp_points", p.min_pnp_points >= 4, "must be >= 4");
   section.require("homography_ransac_px", p.homography_ransac_px > 0.0, "must be > 0");
   section.require("pnp_ransac_px", p.pnp_ransac_px > 0.0, "must be > 0");
   section.require("max_scale_deviation", p.max_scale_deviation > 0.0, "must be > 0");
