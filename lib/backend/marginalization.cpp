@@ -54,9 +54,9 @@ Eigen::VectorXd blockMinus(const PriorBlock& block, const double* x, const Eigen
   return d;
 }
 
-void MarginalizationBuilder::addBlock(const PriorBlock& block, bool drop) {
+void MarginalizationBuilder::addBlock(const PriorBlock& block, Role role) {
   if (indexOf(block.data) >= 0) throw std::invalid_argument("parameter block declared twice");
-  blocks_.push_back({block, drop});
+  blocks_.push_back({block, role});
 }
 
 void MarginalizationBuilder::addResidual(std::unique_ptr<ceres::CostFunction> cost,
@@ -84,7 +84,7 @@ std::shared_ptr<const MarginalizationPrior> MarginalizationBuilder::marginalize(
   std::vector<int> offset(blocks_.size(), -1);
   int m = 0;
   for (size_t i = 0; i < blocks_.size(); ++i) {
-    if (blocks_[i].drop && used[i]) {
+    if (blocks_[i].role == Role::kDrop && used[i]) {
       offset[i] = m;
       m += blocks_[i].block.tangentSize();
     }
@@ -92,7 +92,7 @@ std::shared_ptr<const MarginalizationPrior> MarginalizationBuilder::marginalize(
   int n = 0;
   auto prior = std::make_shared<MarginalizationPrior>();
   for (size_t i = 0; i < blocks_.size(); ++i) {
-    if (blocks_[i].drop || !used[i]) continue;
+    if (blocks_[i].role != Role::kKeep || !used[i]) continue;
     const PriorBlock& b = blocks_[i].block;
     offset[i] = m + n;
     n += b.tangentSize();
@@ -129,10 +129,12 @@ std::shared_ptr<const MarginalizationPrior> MarginalizationBuilder::marginalize(
     }
     for (size_t a = 0; a < res.blocks.size(); ++a) {
       const int ia = offset[indexOf(res.blocks[a])];
+      if (ia < 0) continue;  // a constant block
       const int na = static_cast<int>(J_tangent[a].cols());
       g.segment(ia, na) += J_tangent[a].transpose() * r;
       for (size_t c = 0; c < res.blocks.size(); ++c) {
         const int ic = offset[indexOf(res.blocks[c])];
+        if (ic < 0) continue;
         H.block(ia, ic, na, J_tangent[c].cols()) += J_tangent[a].transpose() * J_tangent[c];
       }
     }

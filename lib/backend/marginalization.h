@@ -35,8 +35,11 @@ Eigen::VectorXd blockMinus(const PriorBlock& block, const double* x, const Eigen
 
 class MarginalizationBuilder {
  public:
-  // Declares a parameter block; `drop` ones are marginalized out.
-  void addBlock(const PriorBlock& block, bool drop);
+  enum class Role { kKeep, kDrop, kConstant };
+  // Declares a parameter block: kept in the prior, marginalized out, or held constant (as the
+  // gauge block of a solve: its Jacobian columns are left out, so the information it carried
+  // passes into the prior instead of the gradient a constant block accumulates).
+  void addBlock(const PriorBlock& block, Role role);
   // A residual block to linearize; its parameter blocks must have been declared. The loss, if
   // any, is applied as in iteratively reweighted least squares (residual and Jacobian scaled by
   // sqrt(rho'(s)) at the current estimate).
@@ -48,7 +51,7 @@ class MarginalizationBuilder {
  private:
   struct Block {
     PriorBlock block;
-    bool drop = false;
+    Role role = Role::kKeep;
   };
   struct Residual {
     std::unique_ptr<ceres::CostFunction> cost;

@@ -326,12 +326,15 @@ void SlidingWindow::optimize() {
     problem.SetParameterBlockConstant(frames_.front()->pose);
   }
   std::vector<double> sigmas_px;
+  std::vector<double> stereo_sigmas_px;
+  std::vector<double> temporal_sigmas_px;
   for (auto& [id, t] : tracks_) {
     if (!eligible(id, t)) continue;
     ++stats.features;
     for (VisualResidual& r : visualResiduals(id, t)) {
       problem.AddResidualBlock(r.cost.get(), &huber_, r.blocks);
       sigmas_px.push_back(r.sigma_px);
+      (r.stereo ? stereo_sigmas_px : temporal_sigmas_px).push_back(r.sigma_px);
       ++(r.stereo ? stats.stereo_residuals : stats.temporal_residuals);
       visual.push_back(std::move(r));
     }
@@ -341,6 +344,8 @@ void SlidingWindow::optimize() {
     stats.min_sigma_px = *std::min_element(sigmas_px.begin(), sigmas_px.end());
     stats.max_sigma_px = *std::max_element(sigmas_px.begin(), sigmas_px.end());
   }
+  stats.median_stereo_sigma_px = median(stereo_sigmas_px);
+  stats.median_temporal_sigma_px = median(temporal_sigmas_px);
 
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_SCHUR;
@@ -390,10 +395,15 @@ void SlidingWindow::repropagate() {
 }
 
 void SlidingWindow::marginalizeOldest() {
+  using Role = MarginalizationBuilder::Role;
   MarginalizationBuilder builder;
   for (size_t k = 0; k < frames_.size(); ++k) {
-    builder.addBlock({frames_[k]->pose, true, imu::kPoseSize}, k == 0);
-    builder.addBlock({frames_[k]->speed_bias, false, imu::kSpeedBiasSize}, k == 0);
+    // Before the first prior the oldest pose was the gauge held constant: it stays so, and the
+    // prior inherits the gauge (paper IV.A's window starts from the initializer's poses).
+    const Role pose_role = k > 0 ? Role::kKeep : prior_ ? Role::kDrop : Role::kConstant;
+    builder.addBlock({frames_[k]->pose, true, imu::kPoseSize}, pose_role);
+    builder.addBlock({frames_[k]->speed_bias, false, imu::kSpeedBiasSize},
+                     k == 0 ? Role::kDrop : Role::kKeep);
   }
   Frame& oldest = *frames_[0];
   Frame& second = *frames_[1];
@@ -408,7 +418,7 @@ void SlidingWindow::marginalizeOldest() {
   const Frame* skip = frames_.back()->keyframe ? nullptr : frames_.back().get();
   for (auto& [id, t] : tracks_) {
     if (t.anchor != &oldest || !eligible(id, t)) continue;
-    builder.addBlock({&t.inverse_depth, false, 1}, true);
+    builder.addBlock({&t.inverse_depth, false, 1}, Role::kDrop);
     for (VisualResidual& r : visualResiduals(id, t, skip)) {
       builder.addResidual(std::move(r.cost),
                           std::make_unique<ceres::HuberLoss>(params_.huber_sigmas),

@@ -36,6 +36,8 @@ struct SolveStats {
   double median_sigma_px = 0.0;  // over all visual residuals of the solve
   double min_sigma_px = 0.0;
   double max_sigma_px = 0.0;
+  double median_stereo_sigma_px = 0.0;    // type 1 only
+  double median_temporal_sigma_px = 0.0;  // type 2 only
   int iterations = 0;
   double initial_cost = 0.0;
   double final_cost = 0.0;

@@ -100,9 +100,9 @@ TEST(Marginalization, SchurPriorGivesTheFullSolution) {
   double y2[2] = {-0.5, 0.7};
   double z2[1] = {1.5};
   MarginalizationBuilder builder;
-  builder.addBlock({x2, false, 3}, true);
-  builder.addBlock({y2, false, 2}, false);
-  builder.addBlock({z2, false, 1}, false);
+  builder.addBlock({x2, false, 3}, MarginalizationBuilder::Role::kDrop);
+  builder.addBlock({y2, false, 2}, MarginalizationBuilder::Role::kKeep);
+  builder.addBlock({z2, false, 1}, MarginalizationBuilder::Role::kKeep);
   builder.addResidual(std::move(marg_costs[0]), nullptr, {x2});
   builder.addResidual(std::move(marg_costs[1]), nullptr, {x2, y2});
   const auto prior = builder.marginalize();
@@ -124,12 +124,56 @@ TEST(Marginalization, SchurPriorGivesTheFullSolution) {
   EXPECT_NEAR(z2[0], z_full, 1e-8);
 }
 
+// A block held constant in the solve (the gauge) stays constant through the marginalization:
+// the prior then equals the full problem with that block fixed.
+TEST(Marginalization, ConstantBlocksPassTheirInformationOn) {
+  Problem gen;
+  auto full_costs = gen.costs();
+  gen.rng.seed(7);
+  auto marg_costs = gen.costs();
+  double x[3] = {0.2, -0.4, 0.9};  // held
+  double y[2] = {0, 0};
+  double z[1] = {0};
+  {
+    ceres::Problem::Options o;
+    o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem full(o);
+    full.AddResidualBlock(full_costs[1].get(), nullptr, x, y);
+    full.AddResidualBlock(full_costs[2].get(), nullptr, y, z);
+    full.AddResidualBlock(full_costs[3].get(), nullptr, z);
+    full.SetParameterBlockConstant(x);
+    solve(&full);
+  }
+  const double z_full = z[0];
+  double x2[3] = {0.2, -0.4, 0.9};
+  double y2[2] = {1.0, -2.0};
+  double z2[1] = {0.5};
+  MarginalizationBuilder builder;
+  builder.addBlock({x2, false, 3}, MarginalizationBuilder::Role::kConstant);
+  builder.addBlock({y2, false, 2}, MarginalizationBuilder::Role::kDrop);
+  builder.addBlock({z2, false, 1}, MarginalizationBuilder::Role::kKeep);
+  builder.addResidual(std::move(marg_costs[1]), nullptr, {x2, y2});
+  builder.addResidual(std::move(marg_costs[2]), nullptr, {y2, z2});
+  const auto prior = builder.marginalize();
+  ASSERT_TRUE(prior);
+  ASSERT_EQ(prior->blocks.size(), 1u);
+  ceres::Problem::Options o;
+  o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem reduced(o);
+  MarginalizationFactor factor(prior);
+  reduced.AddResidualBlock(&factor, nullptr, factor.parameterBlocks());
+  reduced.AddResidualBlock(marg_costs[3].get(), nullptr, z2);
+  solve(&reduced);
+  EXPECT_NEAR(z2[0], z_full, 1e-8);  // exact linear solves, as above
+}
+
 TEST(Marginalization, RejectsUndeclaredOrRepeatedBlocks) {
   MarginalizationBuilder builder;
   double a[2] = {0, 0};
   double b[2] = {0, 0};
-  builder.addBlock({a, false, 2}, true);
-  EXPECT_THROW(builder.addBlock({a, false, 2}, false), std::invalid_argument);
+  builder.addBlock({a, false, 2}, MarginalizationBuilder::Role::kDrop);
+  EXPECT_THROW(builder.addBlock({a, false, 2}, MarginalizationBuilder::Role::kKeep),
+               std::invalid_argument);
   EXPECT_THROW(
       builder.addResidual(std::make_unique<LinearCost>(
                               std::vector<Eigen::MatrixXd>{Eigen::MatrixXd::Identity(2, 2)},
