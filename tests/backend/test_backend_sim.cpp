@@ -47,5 +47,29 @@ TEST(SlidingWindowOnSimulation, VerticalTakeoffFixedAndDynamic) {
   }
 }
 
+TEST(SlidingWindowOnSimulation, ObliqueTakeoffFixedAndDynamic) {
+  const test::TempDir tmp;
+  const test::SimFlight flight =
+      test::simulateFlight("configs/sim/oblique_takeoff.yaml", {"seed=3"}, tmp / "ob");
+  const VioErrors fixed =
+      test::runVio(flight, BackendParams(), mode(PixelDeviationMode::kFixed), kClimbM);
+  const VioErrors dynamic =
+      test::runVio(flight, BackendParams(), mode(PixelDeviationMode::kDynamic), kClimbM);
+  test::printErrors("oblique_takeoff fixed 1.5 px", fixed);
+  test::printErrors("oblique_takeoff dynamic", dynamic);
+  // Looser than the vertical take-off, for a measured reason: over the helipad's smooth apron
+  // at 4-8 m the front end matches only 2-8 stereo pairs per frame here (40 and more in the
+  // vertical take-off), so the window's scale and height rest mostly on the IMU and the drift
+  // grows with the 11 m path (measured 3.2-3.4 % of it, 0.36-0.38 m at the end, mostly in
+  // height during the hover). Bounds: 5 % of the path at any time (the upper end of what a
+  // VINS-Fusion-class estimator drifts, and below the 14 % the IMU alone reaches over the
+  // same span), and half of the IMU-only error at the end.
+  for (const VioErrors& e : {fixed, dynamic}) {
+    ASSERT_GT(e.frames, 200);
+    EXPECT_LT(e.max_m, 0.05 * e.path_m);
+    EXPECT_LT(e.final_m, 0.5 * e.imu_only_final_m);
+  }
+}
+
 }  // namespace
 }  // namespace hvio::backend
