@@ -39,3 +39,15 @@ estimator:
   pixel_deviation:
     mode: dynamic
     fixed_px: 1.5
+  backend:
+    window_size: 10
+    max_iterations: 8
+    huber_sigmas: 1.0
+    min_track_frames: 2
+    min_depth_m: 0.1
+    max_depth_m: 100.0
+    min_triangulation_angle_deg: 1.0
+    min_sigma_px: 0.5
+    max_sigma_px: 10.0
+    outlier_sigmas: 3.0
+    num_threads: 1
