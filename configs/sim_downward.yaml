@@ -50,4 +50,8 @@ estimator:
     min_sigma_px: 0.5
     max_sigma_px: 10.0
     outlier_sigmas: 3.0
+    gauge_sigma_m: 0.001
+    gauge_sigma_rad: 0.001
+    prior_gyro_bias_radps: 0.01
+    prior_accel_bias_mps2: 0.1
     num_threads: 1

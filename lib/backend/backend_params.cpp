@@ -14,6 +14,10 @@ BackendParams loadBackendParams(const ConfigSection& section) {
   section.get("min_sigma_px", &p.min_sigma_px);
   section.get("max_sigma_px", &p.max_sigma_px);
   section.get("outlier_sigmas", &p.outlier_sigmas);
+  section.get("gauge_sigma_m", &p.gauge_sigma_m);
+  section.get("gauge_sigma_rad", &p.gauge_sigma_rad);
+  section.get("prior_gyro_bias_radps", &p.prior_gyro_bias_radps);
+  section.get("prior_accel_bias_mps2", &p.prior_accel_bias_mps2);
   section.get("num_threads", &p.num_threads);
   section.require("window_size", p.window_size >= 2, "must be >= 2");
   section.require("max_iterations", p.max_iterations >= 1, "must be >= 1");
@@ -26,6 +30,10 @@ BackendParams loadBackendParams(const ConfigSection& section) {
   section.require("min_sigma_px", p.min_sigma_px > 0.0, "must be > 0");
   section.require("max_sigma_px", p.max_sigma_px >= p.min_sigma_px, "must be >= min_sigma_px");
   section.require("outlier_sigmas", p.outlier_sigmas > 0.0, "must be > 0");
+  section.require("gauge_sigma_m", p.gauge_sigma_m > 0.0, "must be > 0");
+  section.require("gauge_sigma_rad", p.gauge_sigma_rad > 0.0, "must be > 0");
+  section.require("prior_gyro_bias_radps", p.prior_gyro_bias_radps > 0.0, "must be > 0");
+  section.require("prior_accel_bias_mps2", p.prior_accel_bias_mps2 > 0.0, "must be > 0");
   section.require("num_threads", p.num_threads >= 1, "must be >= 1");
   return p;
 }

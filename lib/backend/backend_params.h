@@ -31,6 +31,15 @@ struct BackendParams {
   double max_sigma_px = 10.0;
   // After a solve, observations whose reprojection error exceeds this many sigmas are dropped.
   double outlier_sigmas = 3.0;
+  // Stiffness of the 4-DoF gauge prior (position, yaw of the oldest pose) before the first
+  // marginalization: far below any measurement's precision, so it fixes the unobservable
+  // directions without pulling on the observable ones.
+  double gauge_sigma_m = 1e-3;
+  double gauge_sigma_rad = 1e-3;
+  // Deviation of the biases about the initializer's (the gyroscope's is calibrated by it, the
+  // accelerometer's is not): the turn-on bias spread of a consumer MEMS IMU (a few mg).
+  double prior_gyro_bias_radps = 0.01;
+  double prior_accel_bias_mps2 = 0.1;
   int num_threads = 1;  // results must not depend on the machine: 1 keeps Ceres deterministic
 };
 

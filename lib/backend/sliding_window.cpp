@@ -109,7 +109,19 @@ void SlidingWindow::initialize(std::vector<init::WindowFrame> keyframes) {
     registerTracks(*frames_.back());
   }
   triangulate();
+  std::copy(frames_.front()->pose, frames_.front()->pose + imu::kPoseSize, gauge_pose_);
+  std::copy(frames_.front()->speed_bias, frames_.front()->speed_bias + imu::kSpeedBiasSize,
+            prior_speed_bias_);
   last_solve_ = SolveStats();
+}
+
+ceres::CostFunction* SlidingWindow::gaugeFactor() const {
+  return GaugeResidual::create(gauge_pose_, params_.gauge_sigma_m, params_.gauge_sigma_rad);
+}
+
+ceres::CostFunction* SlidingWindow::biasPriorFactor() const {
+  return BiasPriorResidual::create(prior_speed_bias_, params_.prior_gyro_bias_radps,
+                                   params_.prior_accel_bias_mps2);
 }
 
 int64_t SlidingWindow::oldestTimeNs() const {
@@ -321,9 +333,10 @@ void SlidingWindow::optimize() {
     problem.AddResidualBlock(factor.get(), nullptr, factor->parameterBlocks());
     owned.push_back(std::move(factor));
   } else {
-    // The gauge (position and yaw) before the first marginalization; this also holds the
-    // oldest roll and pitch, which the initializer estimated.
-    problem.SetParameterBlockConstant(frames_.front()->pose);
+    owned.emplace_back(gaugeFactor());
+    problem.AddResidualBlock(owned.back().get(), nullptr, frames_.front()->pose);
+    owned.emplace_back(biasPriorFactor());
+    problem.AddResidualBlock(owned.back().get(), nullptr, frames_.front()->speed_bias);
   }
   std::vector<double> sigmas_px;
   std::vector<double> stereo_sigmas_px;
@@ -398,10 +411,7 @@ void SlidingWindow::marginalizeOldest() {
   using Role = MarginalizationBuilder::Role;
   MarginalizationBuilder builder;
   for (size_t k = 0; k < frames_.size(); ++k) {
-    // Before the first prior the oldest pose was the gauge held constant: it stays so, and the
-    // prior inherits the gauge (paper IV.A's window starts from the initializer's poses).
-    const Role pose_role = k > 0 ? Role::kKeep : prior_ ? Role::kDrop : Role::kConstant;
-    builder.addBlock({frames_[k]->pose, true, imu::kPoseSize}, pose_role);
+    builder.addBlock({frames_[k]->pose, true, imu::kPoseSize}, k > 0 ? Role::kKeep : Role::kDrop);
     builder.addBlock({frames_[k]->speed_bias, false, imu::kSpeedBiasSize},
                      k == 0 ? Role::kDrop : Role::kKeep);
   }
@@ -413,6 +423,12 @@ void SlidingWindow::marginalizeOldest() {
     auto factor = std::make_unique<MarginalizationFactor>(prior_);
     std::vector<double*> blocks = factor->parameterBlocks();
     builder.addResidual(std::move(factor), nullptr, std::move(blocks));
+  } else {
+    // The gauge passes into the first prior.
+    builder.addResidual(std::unique_ptr<ceres::CostFunction>(gaugeFactor()), nullptr,
+                        {oldest.pose});
+    builder.addResidual(std::unique_ptr<ceres::CostFunction>(biasPriorFactor()), nullptr,
+                        {oldest.speed_bias});
   }
   // The newest frame leaves at the next slide if it is no keyframe: the prior must not hold it.
   const Frame* skip = frames_.back()->keyframe ? nullptr : frames_.back().get();
@@ -456,7 +472,8 @@ NavState SlidingWindow::addFrame(int64_t t_ns, const frontend::FrameFeatures& fe
   predicted.p_w_b = s0.p_w_b + s0.v_w_b * T + 0.5 * g_w_ * T * T + s0.q_w_b * pre->deltaP();
   predicted.v_w_b = s0.v_w_b + g_w_ * T + s0.q_w_b * pre->deltaV();
   predicted.q_w_b = (s0.q_w_b * pre->deltaQ()).normalized();
-  auto frame = makeFrame(t_ns, features, predicted, imu.at(t_ns).w_b_radps);
+  // The mean rate over the frame interval, as the initializer's frames (init/window_frame.h).
+  auto frame = makeFrame(t_ns, features, predicted, imu.meanRateRadps(last.t_ns, t_ns));
   frame->imu_from_previous = std::move(pre);
   frames_.push_back(std::move(frame));
   registerTracks(*frames_.back());

@@ -15,6 +15,7 @@
 #include <ceres/loss_function.h>
 
 #include "backend/backend_params.h"
+#include "backend/gauge_factor.h"
 #include "backend/marginalization.h"
 #include "backend/pixel_deviation_params.h"
 #include "core/calibration.h"
@@ -116,6 +117,12 @@ class SlidingWindow {
   // The visual residuals of an eligible track, observations in `skip` left out.
   std::vector<VisualResidual> visualResiduals(int64_t id, Track& track,
                                               const Frame* skip = nullptr) const;
+  // The 4-DoF gauge prior (gauge_factor.h) on the oldest pose at its initialized value, until
+  // the first marginalization prior holds the gauge.
+  ceres::CostFunction* gaugeFactor() const;
+  // The prior on the oldest frame's biases at their initialized values (gauge_factor.h), with
+  // the gauge until the first marginalization.
+  ceres::CostFunction* biasPriorFactor() const;
   void optimize();
   void repropagate();
   void marginalizeOldest();
@@ -134,6 +141,8 @@ class SlidingWindow {
   std::deque<std::unique_ptr<Frame>> frames_;
   std::map<int64_t, Track> tracks_;
   std::shared_ptr<const MarginalizationPrior> prior_;
+  double gauge_pose_[imu::kPoseSize] = {0, 0, 0, 0, 0, 0, 1};
+  double prior_speed_bias_[imu::kSpeedBiasSize] = {};
   SolveStats last_solve_;
 };
 
