@@ -112,6 +112,8 @@ TEST_F(PipelineSim, BaselineInitializesWithPnp) {
 // Stereo observes the position once initialized: the VIO error over the run must be well below
 // the IMU-only dead reckoning's, whose error grows with the square of time (about 0.3 m 5 s
 // after lift-off, measured in test_imu_sim). Half of it is a loose bound for any working VIO.
+// Absolute bound: the init window's error (the initializers' tests allow 0.15-0.25 m relative
+// position) plus a few percent drift over the ~5 m climb after it: 0.3 m.
 TEST_F(PipelineSim, VioBeatsImuOnly) {
   const Outcome& imu_only = outcome("configs/paper.yaml", {"estimator.init.start_height_m=1000"});
   EXPECT_FALSE(imu_only.run_json["init"]["success"].as<bool>());
@@ -120,6 +122,7 @@ TEST_F(PipelineSim, VioBeatsImuOnly) {
     EXPECT_LT(outcome(config).metrics.long_term.ate_m.norm,
               0.5 * imu_only.metrics.long_term.ate_m.norm)
         << config;
+    EXPECT_LT(outcome(config).metrics.long_term.ate_m.norm, 0.3) << config;
   }
 }
 
