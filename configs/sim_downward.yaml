@@ -49,7 +49,7 @@ estimator:
     min_triangulation_angle_deg: 1.0
     min_sigma_px: 0.5
     max_sigma_px: 10.0
-    outlier_sigmas: 3.0
+    outlier_px: 4.5
     gauge_sigma_m: 0.001
     gauge_sigma_rad: 0.001
     prior_gyro_bias_radps: 0.01

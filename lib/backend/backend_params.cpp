@@ -13,7 +13,7 @@ BackendParams loadBackendParams(const ConfigSection& section) {
   section.get("min_triangulation_angle_deg", &p.min_triangulation_angle_deg);
   section.get("min_sigma_px", &p.min_sigma_px);
   section.get("max_sigma_px", &p.max_sigma_px);
-  section.get("outlier_sigmas", &p.outlier_sigmas);
+  section.get("outlier_px", &p.outlier_px);
   section.get("gauge_sigma_m", &p.gauge_sigma_m);
   section.get("gauge_sigma_rad", &p.gauge_sigma_rad);
   section.get("prior_gyro_bias_radps", &p.prior_gyro_bias_radps);
@@ -29,7 +29,7 @@ BackendParams loadBackendParams(const ConfigSection& section) {
                   "must be > 0");
   section.require("min_sigma_px", p.min_sigma_px > 0.0, "must be > 0");
   section.require("max_sigma_px", p.max_sigma_px >= p.min_sigma_px, "must be >= min_sigma_px");
-  section.require("outlier_sigmas", p.outlier_sigmas > 0.0, "must be > 0");
+  section.require("outlier_px", p.outlier_px > 0.0, "must be > 0");
   section.require("gauge_sigma_m", p.gauge_sigma_m > 0.0, "must be > 0");
   section.require("gauge_sigma_rad", p.gauge_sigma_rad > 0.0, "must be > 0");
   section.require("prior_gyro_bias_radps", p.prior_gyro_bias_radps > 0.0, "must be > 0");

@@ -29,8 +29,9 @@ struct BackendParams {
   // at a small but non-zero weight.
   double min_sigma_px = 0.5;
   double max_sigma_px = 10.0;
-  // After a solve, observations whose reprojection error exceeds this many sigmas are dropped.
-  double outlier_sigmas = 3.0;
+  // After a solve, observations whose reprojection error exceeds this (pixels) are dropped, in
+  // both weighting modes: VINS-Fusion's 3 sigma of its fixed 1.5 px.
+  double outlier_px = 4.5;
   // Stiffness of the 4-DoF gauge prior (position, yaw of the oldest pose) before the first
   // marginalization: far below any measurement's precision, so it fixes the unobservable
   // directions without pulling on the observable ones.

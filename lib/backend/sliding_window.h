@@ -31,10 +31,10 @@ namespace hvio::backend {
 // Diagnostics of the last optimization (features.csv / run.json).
 struct SolveStats {
   int frames = 0;
-  int features = 0;              // features with a depth that entered the solve
-  int stereo_residuals = 0;      // type 1: anchor left -> anchor right
-  int temporal_residuals = 0;    // type 2: anchor left -> a later frame's left or right
-  double median_sigma_px = 0.0;  // over all visual residuals of the solve
+  int features = 0;                       // features with a depth that entered the solve
+  int stereo_residuals = 0;               // type 1: anchor left -> anchor right
+  int temporal_residuals = 0;             // type 2: anchor left -> a later frame's left or right
+  std::optional<double> median_sigma_px;  // over all visual residuals; none without any
   double min_sigma_px = 0.0;
   double max_sigma_px = 0.0;
   double median_stereo_sigma_px = 0.0;    // type 1 only
@@ -42,8 +42,8 @@ struct SolveStats {
   int iterations = 0;
   double initial_cost = 0.0;
   double final_cost = 0.0;
-  int outliers_removed = 0;  // observations dropped after the solve (> outlier_sigmas)
-  bool has_prior = false;    // a marginalization prior took part (else the oldest pose was held)
+  int outliers_removed = 0;  // observations dropped after the solve (> outlier_px)
+  bool has_prior = false;    // a marginalization prior took part (else the gauge and bias priors)
 };
 
 class SlidingWindow {
@@ -88,7 +88,6 @@ class SlidingWindow {
     bool keyframe = true;
     double pose[imu::kPoseSize] = {0, 0, 0, 0, 0, 0, 1};
     double speed_bias[imu::kSpeedBiasSize] = {};
-    Vec3 w_b_radps = Vec3::Zero();
     std::shared_ptr<imu::Preintegration> imu_from_previous;
     std::map<int64_t, Observation> observations;  // by feature id
   };
@@ -100,7 +99,7 @@ class SlidingWindow {
   struct VisualResidual;
 
   static std::unique_ptr<Frame> makeFrame(int64_t t_ns, const frontend::FrameFeatures& features,
-                                          const NavState& state, const Vec3& w_b_radps);
+                                          const NavState& state);
   NavState stateOf(const Frame& frame) const;
   // Starts a track for every feature first seen in `frame` (the newest).
   void registerTracks(Frame& frame);

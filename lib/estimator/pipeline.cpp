@@ -151,7 +151,9 @@ void Pipeline::tryInitialize() {
   InitRecord& init = record_.init;
   ++init.attempts;
   if (!result.success) {
-    spdlog::info("initialization attempt {} failed: {}", init.attempts, result.failure);
+    // Every keyframe is an attempt until one succeeds: the first failure is news, the rest detail.
+    spdlog::log(init.attempts == 1 ? spdlog::level::info : spdlog::level::debug,
+                "initialization attempt {} failed: {}", init.attempts, result.failure);
     init.last_failure = result.failure;
     init_window_.erase(init_window_.begin());
     init_window_.front().imu_from_previous.reset();

@@ -33,23 +33,36 @@ ImuSample ImuBuffer::at(int64_t t_ns) const {
   return interpolateImu(samples_[k], samples_[k + 1], t_ns);
 }
 
-Preintegration ImuBuffer::integrate(int64_t t0_ns, int64_t t1_ns, const ImuBias& bias,
-                                    const ImuCalibration& noise) const {
+std::vector<ImuSample> ImuBuffer::between(int64_t t0_ns, int64_t t1_ns) const {
   if (t0_ns >= t1_ns || !covers(t0_ns, t1_ns)) {
-    throw std::invalid_argument("ImuBuffer::integrate: interval empty or outside the buffer");
+    throw std::invalid_argument("ImuBuffer: interval empty or outside the buffer");
   }
-  Preintegration preintegration(at(t0_ns), bias, noise);
+  std::vector<ImuSample> out{at(t0_ns)};
   for (size_t k = indexAtOrBefore(t0_ns) + 1; k < samples_.size() && samples_[k].t_ns < t1_ns;
        ++k) {
-    preintegration.add(samples_[k]);
+    out.push_back(samples_[k]);
   }
-  preintegration.add(at(t1_ns));
+  out.push_back(at(t1_ns));
+  return out;
+}
+
+Preintegration ImuBuffer::integrate(int64_t t0_ns, int64_t t1_ns, const ImuBias& bias,
+                                    const ImuCalibration& noise) const {
+  const std::vector<ImuSample> samples = between(t0_ns, t1_ns);
+  Preintegration preintegration(samples.front(), bias, noise);
+  for (size_t k = 1; k < samples.size(); ++k) preintegration.add(samples[k]);
   return preintegration;
 }
 
 Vec3 ImuBuffer::meanRateRadps(int64_t t0_ns, int64_t t1_ns) const {
-  const Preintegration p = integrate(t0_ns, t1_ns, ImuBias(), ImuCalibration());
-  return logQuat(p.deltaQ()) / nsToSeconds(t1_ns - t0_ns);
+  // The rotation alone, by the pre-integration's mid-point rule.
+  const std::vector<ImuSample> samples = between(t0_ns, t1_ns);
+  Quat q = Quat::Identity();
+  for (size_t k = 1; k < samples.size(); ++k) {
+    const double dt_s = nsToSeconds(samples[k].t_ns - samples[k - 1].t_ns);
+    q = q * expQuat(0.5 * (samples[k - 1].w_b_radps + samples[k].w_b_radps) * dt_s);
+  }
+  return logQuat(q) / nsToSeconds(t1_ns - t0_ns);
 }
 
 void ImuBuffer::dropBefore(int64_t t_ns) {

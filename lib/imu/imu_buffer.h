@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <vector>
 
 #include "core/calibration.h"
 #include "core/measurements.h"
@@ -41,6 +42,9 @@ class ImuBuffer {
   void dropBefore(int64_t t_ns);
 
  private:
+  // The samples from t0_ns to t1_ns, the ends interpolated; throws std::invalid_argument unless
+  // t0_ns < t1_ns and covers(t0_ns, t1_ns).
+  std::vector<ImuSample> between(int64_t t0_ns, int64_t t1_ns) const;
   // Index of the last sample at or before t_ns.
   size_t indexAtOrBefore(int64_t t_ns) const;
 

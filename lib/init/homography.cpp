@@ -88,6 +88,10 @@ std::optional<HomographyEstimate> estimateHomography(const std::vector<Vec2>& xy
     return std::nullopt;
   }
   e.chosen = selectByNormal(e.solutions, e.visible, n_prior_ci);
+  if (e.chosen < 0) {
+    *failure = "no decomposition's normal is comparable with the prior (not finite)";
+    return std::nullopt;
+  }
   return e;
 }
 

@@ -1,5 +1,7 @@
 #include "init/initializer.h"
 
+#include <opencv2/core.hpp>
+
 #include <stdexcept>
 
 #include "init/gyro_bias.h"
@@ -54,9 +56,17 @@ InitResult initialize(const InitParams& params, const std::vector<WindowFrame>& 
                                   std::to_string(k) + ")");
     }
   }
-  return params.method == InitMethod::kHomography
-             ? initializeHomography(params, window, calibration)
-             : initializePnp(params, window, calibration);
+  try {
+    return params.method == InitMethod::kHomography
+               ? initializeHomography(params, window, calibration)
+               : initializePnp(params, window, calibration);
+  } catch (const cv::Exception& e) {
+    // OpenCV rejects degenerate input (collinear or repeated points, a singular H) by throwing:
+    // on real data that is a failed attempt, not a failed run.
+    InitResult failed;
+    failed.failure = std::string("OpenCV: ") + e.what();
+    return failed;
+  }
 }
 
 }  // namespace hvio::init

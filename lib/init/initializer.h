@@ -5,6 +5,7 @@
 // of the window keeps its IMU-only pose and every other pose is expressed relative to it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,8 @@ struct InitResult {
   // keyframe pair, oldest first, comma-separated ("1,1,0,..."); "pnp" for PnP.
   std::string chosen_solution;
   // Homography: eq. 8's s, stacked over the window's pairs, which with OpenCV's normalization
-  // (t / d) is the first keyframe's camera distance to the ground plane in metres; 1 for PnP.
-  double scale = 0.0;
+  // (t / d) is the first keyframe's camera distance to the ground plane in metres; empty for PnP.
+  std::optional<double> scale;
   int homography_inliers = 0;                // summed over the keyframe pairs
   std::vector<double> homography_indicator;  // eq. 21 of every inlier, normalized units
   // Homography: keyframes whose velocity stayed the IMU-only one (fewer than

@@ -38,7 +38,6 @@ InitResult initializePnp(const InitParams& params, const std::vector<WindowFrame
                          const Calibration& calibration) {
   InitResult result;
   result.chosen_solution = "pnp";
-  result.scale = 1.0;
   const auto T_w_c = pnpCameraPoses(params, window, calibration, &result.failure);
   if (!T_w_c) return result;
   const std::vector<SE3> T_w_b = bodyPoses(*T_w_c, calibration.cam0.T_b_c);

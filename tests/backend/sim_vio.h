@@ -90,7 +90,6 @@ inline size_t seedWindow(const SimFlight& f, size_t first, int window_size,
     w.t_ns = f.frames[k].t_ns;
     w.features = f.frames[k];
     w.state = inWorld(T_start_w, f.truth.at(w.t_ns));
-    w.w_b_radps = f.imu.at(w.t_ns).w_b_radps;
     if (!window->empty()) {
       const NavState& prev = window->back().state;
       w.imu_from_previous = std::make_shared<imu::Preintegration>(
@@ -139,7 +138,7 @@ inline VioErrors runVio(const SimFlight& f, const backend::BackendParams& params
     e.final_m = err;
     e.path_m += (truth - last_truth).norm();
     last_truth = truth;
-    sigmas.push_back(vio.lastSolve().median_sigma_px);
+    if (vio.lastSolve().median_sigma_px) sigmas.push_back(*vio.lastSolve().median_sigma_px);
     stereo_sigmas.push_back(vio.lastSolve().median_stereo_sigma_px);
     temporal_sigmas.push_back(vio.lastSolve().median_temporal_sigma_px);
     ++e.frames;
@@ -157,10 +156,9 @@ inline VioErrors runVio(const SimFlight& f, const backend::BackendParams& params
   const int64_t t_end = f.frames.back().t_ns;
   const imu::Preintegration p = f.imu.integrate(
       seed.t_ns, t_end, {seed.bias_gyro_radps, seed.bias_accel_mps2}, f.calibration.imu);
-  const double T = p.dtSeconds();
-  const Vec3 p_imu = seed.p_w_b + seed.v_w_b * T + 0.5 * f.g_w * T * T + seed.q_w_b * p.deltaP();
+  const Vec3 p_imu = imu::predictState(seed, p, f.g_w).p_w_b;
   e.imu_only_final_m = (p_imu - inWorld(T_start_w, f.truth.at(t_end)).p_w_b).norm();
-  e.span_s = T;
+  e.span_s = p.dtSeconds();
   return e;
 }
 

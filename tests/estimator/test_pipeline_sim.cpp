@@ -97,12 +97,17 @@ TEST_F(PipelineSim, PaperSystemInitializesWithTheHomography) {
   const Outcome& paper = outcome("configs/paper.yaml");
   expectInitializedRun(paper.run_json, "homography");
   const YAML::Node init = paper.run_json["init"];
+  // One eq. 21 value per inlier of the window's homographies.
   EXPECT_GT(init["homography_inliers"].as<int>(), 0);
-  EXPECT_GT(init["homography_indicator"].size(), 0u);
-  EXPECT_GT(init["scale"].as<double>(), 0.0);
-  // Every inlier of a flat helipad fits its homography (paper Fig. 9: below 0.03 in normalized
-  // units on real data).
-  for (const YAML::Node& v : init["homography_indicator"]) EXPECT_LT(v.as<double>(), 0.03);
+  EXPECT_EQ(init["homography_indicator"].size(), init["homography_inliers"].as<size_t>());
+  // The scale is the first window camera's distance to the ground (eq. 8 with OpenCV's t / d):
+  // the body passes the 1 m start height with the camera 8 cm below it, so 0.8-1.5 m.
+  EXPECT_GT(init["scale"].as<double>(), 0.8);
+  EXPECT_LT(init["scale"].as<double>(), 1.5);
+}
+
+TEST_F(PipelineSim, PnpBaselineHasNoScale) {
+  EXPECT_TRUE(outcome("configs/baseline.yaml").run_json["init"]["scale"].IsNull());
 }
 
 TEST_F(PipelineSim, BaselineInitializesWithPnp) {

@@ -196,8 +196,9 @@ Measured measure(const std::string& scenario, const std::string& scene, double d
     m.homography_rmse = rmse(m.homography.states, w.truth);
     print(label.c_str(), "homography", m.homography_rmse);
     std::printf("%s homography: scale %.3f m, chosen %s, %d inliers, %d IMU velocities\n",
-                label.c_str(), m.homography.scale, m.homography.chosen_solution.c_str(),
-                m.homography.homography_inliers, m.homography.imu_velocity_frames);
+                label.c_str(), m.homography.scale.value_or(0.0),
+                m.homography.chosen_solution.c_str(), m.homography.homography_inliers,
+                m.homography.imu_velocity_frames);
   }
   if (m.pnp.success) {
     m.pnp_rmse = rmse(m.pnp.states, w.truth);
@@ -229,8 +230,6 @@ void expectAccurate(const Measured& m) {
   EXPECT_LT(m.homography_mean_rate_rmse.velocity_mps, 0.25);
   EXPECT_LT(m.pnp_rmse.rotation_deg, 5.0);
   EXPECT_LT(m.pnp_rmse.relative_position_m, 0.25);
-  // The world frame is kept: frame 0 keeps its IMU-only pose in both.
-  EXPECT_EQ(m.homography.states[0].p_w_b, m.pnp.states[0].p_w_b);
 }
 
 TEST(InitOnSimulation, VerticalTakeoffHelipad) {

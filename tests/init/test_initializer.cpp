@@ -64,7 +64,8 @@ TEST(HomographyInitializer, NoiseFreeRecoversPosesScaleAndVelocities) {
   // (jerk ~0.4 rad/s^3: ~dt^3 x 0.4 / 12 ~ 4e-9 rad per 5 ms step, 40 steps per 0.2 s pair):
   // up to ~1e-6 rad/s.
   EXPECT_LT(r.bias.gyro_radps.norm(), 1e-6);
-  EXPECT_NEAR(r.scale, firstPlaneDistance(s), 1e-6);
+  ASSERT_TRUE(r.scale);
+  EXPECT_NEAR(*r.scale, firstPlaneDistance(s), 1e-6);
   EXPECT_EQ(r.homography_inliers, static_cast<int>(r.homography_indicator.size()));
   EXPECT_EQ(std::count(r.chosen_solution.begin(), r.chosen_solution.end(), ','),
             static_cast<long>(s.window.size()) - 2);
@@ -105,7 +106,7 @@ TEST(HomographyInitializer, HalfPixelNoise) {
   std::printf(
       "homography, 0.5 px: max errors %.3f m, %.4f rad, %.3f m/s; bias %.4f rad/s; scale %.3f "
       "(truth %.3f)\n",
-      e.position_m, e.rotation_rad, e.velocity_mps, r.bias.gyro_radps.norm(), r.scale,
+      e.position_m, e.rotation_rad, e.velocity_mps, r.bias.gyro_radps.norm(), r.scale.value_or(0.0),
       firstPlaneDistance(s));
   // Per pair (test_homography): rotation ~2e-3 rad one sigma (measured up to 7e-3), translation
   // ~1 cm. The pair errors are correlated (the rotation-translation ambiguity lies along the
@@ -124,7 +125,8 @@ TEST(HomographyInitializer, HalfPixelNoise) {
   EXPECT_LT(r.bias.gyro_radps.norm(), 0.03);
   // Eq. 8 stacked over 9 pairs of 0.23-0.4 m steps against PnP positions good to a few cm
   // (PnpInitializer.HalfPixelNoiseAndGyroBias): ~2-3 % of scale; bound 10 %.
-  EXPECT_NEAR(r.scale, firstPlaneDistance(s), 0.1 * firstPlaneDistance(s));
+  ASSERT_TRUE(r.scale);
+  EXPECT_NEAR(*r.scale, firstPlaneDistance(s), 0.1 * firstPlaneDistance(s));
   // Eq. 21 of inliers is below the RANSAC threshold (1 px).
   for (double ind : r.homography_indicator) EXPECT_LT(ind, 1.0 / s.calib.cam0.model.fu());
 }
@@ -142,7 +144,7 @@ TEST(PnpInitializer, NoiseFreeRecoversPosesAndKeepsImuVelocities) {
     EXPECT_EQ(r.states[k].v_w_b, s.window[k].state.v_w_b);
   }
   EXPECT_EQ(r.chosen_solution, "pnp");
-  EXPECT_EQ(r.scale, 1.0);
+  EXPECT_FALSE(r.scale);
   EXPECT_EQ(r.homography_inliers, 0);
   EXPECT_TRUE(r.homography_indicator.empty());
 }
