@@ -192,8 +192,8 @@ int64_t ratio(const ConfigSection& section, const std::string& key, int64_t peri
   return period_ns / imu_period_ns;
 }
 
-// One camera's image with time stamp t_s in the middle of the exposure: as many sub-exposure
-// poses, evenly spread over it, as the image motion needs.
+}  // namespace
+
 cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
                          const Illumination& illumination, const Trajectory& trajectory,
                          const SE3& T_b_c, double t_s, double exposure_s, uint64_t noise_seed) {
@@ -209,8 +209,6 @@ cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
   for (int j = 0; j < n; ++j) T_w_c.push_back(pose(t_s + ((j + 0.5) / n - 0.5) * exposure_s));
   return renderer.render(scene, illumination, T_w_c, t_s, noise_seed);
 }
-
-}  // namespace
 
 SimParams loadSimParams(const ConfigSection& root) {
   SimParams p;

@@ -64,6 +64,12 @@ Calibration makeCalibration(const SimParams& params);
 Trajectory makeTrajectory(const SimParams& params, const Scene& scene);
 std::unique_ptr<Scene> makeScene(const SimParams& params);
 
+// One camera's image with time stamp t_s in the middle of the exposure: as many sub-exposure
+// poses, evenly spread over it, as the image motion needs (CameraRenderer::blurSamples).
+cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
+                         const Illumination& illumination, const Trajectory& trajectory,
+                         const SE3& T_b_c, double t_s, double exposure_s, uint64_t noise_seed);
+
 // Writes the ASL dataset to out_dir through hvio::AslWriter (nothing under out_dir until it
 // is complete). progress(frames_done, frames_total) may be empty.
 void simulate(const SimParams& params, const std::string& out_dir,

@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "reference_frames.h"
 #include "sim/renderer.h"
 #include "sim/scene.h"
 #include "sim/simulate.h"
@@ -211,6 +213,26 @@ TEST(Renderer, DefocusBlursTheGroundCloseToTheLens) {
     return cv::norm(laplacian, cv::NORM_L1);
   };
   EXPECT_LT(detail(setup.params.render), 0.5 * detail(pinhole));
+}
+
+// The speed-ups (inlined texture sampling, the lawn's bounded ray march) must not change what
+// is drawn: a 1-ulp change of an albedo may move a pixel across a rounding boundary, nothing
+// more. Bound: under 0.01 gray levels on average (10 times more pixels than chance rounding
+// flips would give), no pixel off by more than 1.
+TEST(Renderer, DrawsTheReferenceFramesOfTheUnoptimisedRenderer) {
+  for (const test::ReferenceFrame& frame : test::referenceFrames()) {
+    const cv::Mat1b reference =
+        cv::imread("tests/sim/data/reference_" + frame.name + ".png", cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(reference.empty()) << frame.name;
+    const cv::Mat1b image = test::renderReferenceFrame(frame);
+    ASSERT_EQ(image.size(), reference.size()) << frame.name;
+    cv::Mat difference;
+    cv::absdiff(image, reference, difference);
+    EXPECT_LT(cv::mean(difference)[0], 0.01) << frame.name;
+    double max_difference = 0.0;
+    cv::minMaxLoc(difference, nullptr, &max_difference);
+    EXPECT_LE(max_difference, 1.0) << frame.name;
+  }
 }
 
 // Runs the simulator for a short sequence and returns the dataset folder.

@@ -1,0 +1,44 @@
+// Frames rendered by the simulator before its speed-ups (tests/sim/data/reference_*.png): a
+// faster renderer must draw the same images. Half the default resolution and small textures
+// keep the test short; the code paths are those of the full-size images.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "sim/simulate.h"
+#include "sim_fixture.h"
+
+namespace hvio::test {
+
+struct ReferenceFrame {
+  std::string name;      // tests/sim/data/reference_<name>.png
+  std::string scenario;  // configs/sim/<scenario>.yaml
+  std::string scene;
+  double t_s;  // mid-exposure time of the left image
+};
+
+// Fast motion close to the lawn (4 blur poses), a helipad flight leg, asphalt at hover.
+inline std::vector<ReferenceFrame> referenceFrames() {
+  return {{"oblique_lawn", "oblique_takeoff", "lawn", 3.75},
+          {"flight_helipad", "long_flight", "helipad", 20.0},
+          {"hover_asphalt", "vertical_takeoff", "asphalt", 12.0},
+          {"rest_lawn", "vertical_takeoff", "lawn", 1.0}};
+}
+
+inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame) {
+  const sim::SimParams params = loadScenario(
+      "configs/sim/" + frame.scenario + ".yaml",
+      {"camera.width=320", "camera.height=200", "scene_texture.size=512", "scene=" + frame.scene});
+  const Calibration calib = sim::makeCalibration(params);
+  const auto scene = sim::makeScene(params);
+  const sim::Trajectory trajectory = sim::makeTrajectory(params, *scene);
+  const sim::Illumination illumination(params.illumination, params.seed);
+  const sim::CameraRenderer renderer(calib.cam0.model, params.render, 1.0);
+  return sim::renderExposure(renderer, *scene, illumination, trajectory, calib.cam0.T_b_c,
+                             frame.t_s, params.render.exposure_ms * 1e-3, 12345);
+}
+
+}  // namespace hvio::test
