@@ -10,6 +10,13 @@ namespace {
 // width w: the fraction of the footprint on the inside.
 double edgeCoverage(double d, double w) { return std::clamp(0.5 + d / w, 0.0, 1.0); }
 
+// tanh(2 x) through one exp (glibc's tanh goes through expm1, three times the cost; the
+// lawn calls it for every sample); within a few 1e-16 of std::tanh.
+double tanhOf2x(double x) {
+  const double e = std::exp(-4.0 * std::abs(x));
+  return std::copysign((1.0 - e) / (1.0 + e), x);
+}
+
 double boxCoverage(double x, double y, double cx, double cy, double half_x, double half_y,
                    double w) {
   return edgeCoverage(half_x - std::abs(x - cx), w) * edgeCoverage(half_y - std::abs(y - cy), w);
@@ -192,8 +199,8 @@ class LawnScene : public Scene {
     const double h = height_.sampleLog2(x, y, lfp);
     // Lit blade tips are brighter than the shaded ground between them.
     const Layers::Values t = layers_.sample(x, y, lfp);
-    const double value = 0.3 + 0.05 * t.coarse + 0.05 * t.mid + 0.09 * std::tanh(2.0 * t.fine) +
-                         0.6 * (h - kMeanHeightM);
+    const double value =
+        0.3 + 0.05 * t.coarse + 0.05 * t.mid + 0.09 * tanhOf2x(t.fine) + 0.6 * (h - kMeanHeightM);
     double target = 0.0;
     const double coverage = targetCoverage(x, y, fp, &target);
     return value + coverage * (target - value);

@@ -11,6 +11,15 @@
 #include "core/types.h"
 
 namespace hvio::sim {
+namespace detail {
+
+// std::floor is a library call on baseline x86-64 (no SSE4.1 rounding); this is inline.
+inline int64_t floorToInt(double x) {
+  const auto i = static_cast<int64_t>(x);
+  return x < static_cast<double>(i) ? i - 1 : i;
+}
+
+}  // namespace detail
 
 // Periodic noise of a square power-of-two size with a radial power-law spectrum band-limited
 // to wavelengths [min_wavelength_texels, max_wavelength_texels]; amplitude ~ wavelength^slope.
@@ -39,10 +48,24 @@ class MipTexture {
   double texelSize() const { return texel_m_; }
 
  private:
+  // One mip level stored in blocks of 4x4 texels (one 64-byte cache line) in row-major block
+  // order: a bilinear sample reads one or two lines instead of two, and the samples of
+  // neighbouring pixels, which move diagonally through the texture, share lines.
+  struct BlockedLevel {
+    int size_log2 = 0;   // texels per side = 1 << size_log2
+    int block_log2 = 0;  // texels per block side (4, fewer on the smallest levels)
+    std::vector<float> texels;
+    size_t index(int x, int y) const {
+      const int b = block_log2, mask = (1 << b) - 1;
+      const size_t block = (static_cast<size_t>(y >> b) << (size_log2 - b)) + (x >> b);
+      return (block << (2 * b)) + static_cast<size_t>(((y & mask) << b) + (x & mask));
+    }
+  };
+
   float bilinear(int level, double u, double v) const;
   Vec2 texelCoordinates(double x_m, double y_m) const;
 
-  std::vector<cv::Mat1f> levels_;
+  std::vector<BlockedLevel> levels_;
   double texel_m_ = 1.0;
   double inv_texel_m_ = 1.0;
   double log2_texel_m_ = 0.0;
@@ -51,5 +74,56 @@ class MipTexture {
   Vec2 offset_texels_ = Vec2::Zero();
   float mean_ = 0.0f;
 };
+
+// Sampling is inline: rendering calls it ten or more times per pixel and a call costs as much
+// as the arithmetic.
+inline float MipTexture::bilinear(int level, double u, double v) const {
+  const BlockedLevel& img = levels_[level];
+  const int mask = (1 << img.size_log2) - 1;
+  // Texel centres sit at integer + 0.5.
+  const double x = u - 0.5, y = v - 0.5;
+  const int64_t ix = detail::floorToInt(x), iy = detail::floorToInt(y);
+  const float ax = static_cast<float>(x - static_cast<double>(ix));
+  const float ay = static_cast<float>(y - static_cast<double>(iy));
+  const int x0 = static_cast<int>(ix & mask);
+  const int y0 = static_cast<int>(iy & mask);
+  const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
+  const float* texels = img.texels.data();
+  const float t00 = texels[img.index(x0, y0)], t10 = texels[img.index(x1, y0)];
+  const float t01 = texels[img.index(x0, y1)], t11 = texels[img.index(x1, y1)];
+  const float top = t00 + ax * (t10 - t00);
+  const float bottom = t01 + ax * (t11 - t01);
+  return top + ay * (bottom - top);
+}
+
+inline Vec2 MipTexture::texelCoordinates(double x_m, double y_m) const {
+  return Vec2((cos_ * x_m + sin_ * y_m) * inv_texel_m_ + offset_texels_.x(),
+              (-sin_ * x_m + cos_ * y_m) * inv_texel_m_ + offset_texels_.y());
+}
+
+inline float MipTexture::sampleCoarserLevel(double x_m, double y_m, double log2_footprint_m) const {
+  const int top = static_cast<int>(levels_.size()) - 1;
+  const int level =
+      std::clamp(static_cast<int>(-detail::floorToInt(log2_texel_m_ - log2_footprint_m)), 0, top);
+  const Vec2 uv = texelCoordinates(x_m, y_m);
+  if (level == 0) return bilinear(0, uv.x(), uv.y());
+  const double scale = 1.0 / static_cast<double>(1 << level);
+  return bilinear(level, uv.x() * scale, uv.y() * scale);
+}
+
+inline float MipTexture::sampleLog2(double x_m, double y_m, double log2_footprint_m) const {
+  const int top = static_cast<int>(levels_.size()) - 1;
+  const double lod = log2_footprint_m - log2_texel_m_;
+  if (lod >= top) return mean_;
+  const Vec2 uv = texelCoordinates(x_m, y_m);
+  const double u = uv.x(), v = uv.y();
+  if (lod <= 0.0) return bilinear(0, u, v);
+  const int l0 = static_cast<int>(lod);
+  const float w = static_cast<float>(lod - l0);
+  const double s0 = 1.0 / static_cast<double>(1 << l0);
+  const float a = bilinear(l0, u * s0, v * s0);
+  const float b = bilinear(l0 + 1, u * s0 * 0.5, v * s0 * 0.5);
+  return a + w * (b - a);
+}
 
 }  // namespace hvio::sim
