@@ -54,23 +54,13 @@ MipTexture::MipTexture(const cv::Mat1f& level0, double texel_m, double rotation_
   if (level0.rows != level0.cols || (level0.rows & (level0.rows - 1)) != 0) {
     throw std::invalid_argument("mip texture must be square with a power-of-two size");
   }
-  cv::Mat1f level = level0;
-  for (;;) {
-    BlockedLevel blocked;
-    blocked.size_log2 = 0;
-    while ((1 << blocked.size_log2) < level.rows) ++blocked.size_log2;
-    blocked.block_log2 = std::min(blocked.size_log2, 2);
-    blocked.texels.resize(level.total());
-    for (int r = 0; r < level.rows; ++r) {
-      for (int c = 0; c < level.cols; ++c) blocked.texels[blocked.index(c, r)] = level(r, c);
-    }
-    levels_.push_back(std::move(blocked));
-    if (level.rows == 1) break;
+  levels_.push_back(level0.clone());
+  while (levels_.back().rows > 1) {
     cv::Mat1f half;
-    cv::resize(level, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-    level = half;
+    cv::resize(levels_.back(), half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    levels_.push_back(half);
   }
-  mean_ = levels_.back().texels[0];
+  mean_ = levels_.back()(0, 0);
 }
 
 }  // namespace hvio::sim

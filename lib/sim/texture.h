@@ -48,24 +48,10 @@ class MipTexture {
   double texelSize() const { return texel_m_; }
 
  private:
-  // One mip level stored in blocks of 4x4 texels (one 64-byte cache line) in row-major block
-  // order: a bilinear sample reads one or two lines instead of two, and the samples of
-  // neighbouring pixels, which move diagonally through the texture, share lines.
-  struct BlockedLevel {
-    int size_log2 = 0;   // texels per side = 1 << size_log2
-    int block_log2 = 0;  // texels per block side (4, fewer on the smallest levels)
-    std::vector<float> texels;
-    size_t index(int x, int y) const {
-      const int b = block_log2, mask = (1 << b) - 1;
-      const size_t block = (static_cast<size_t>(y >> b) << (size_log2 - b)) + (x >> b);
-      return (block << (2 * b)) + static_cast<size_t>(((y & mask) << b) + (x & mask));
-    }
-  };
-
   float bilinear(int level, double u, double v) const;
   Vec2 texelCoordinates(double x_m, double y_m) const;
 
-  std::vector<BlockedLevel> levels_;
+  std::vector<cv::Mat1f> levels_;
   double texel_m_ = 1.0;
   double inv_texel_m_ = 1.0;
   double log2_texel_m_ = 0.0;
@@ -78,8 +64,8 @@ class MipTexture {
 // Sampling is inline: rendering calls it ten or more times per pixel and a call costs as much
 // as the arithmetic.
 inline float MipTexture::bilinear(int level, double u, double v) const {
-  const BlockedLevel& img = levels_[level];
-  const int mask = (1 << img.size_log2) - 1;
+  const cv::Mat1f& img = levels_[level];
+  const int mask = img.rows - 1;
   // Texel centres sit at integer + 0.5.
   const double x = u - 0.5, y = v - 0.5;
   const int64_t ix = detail::floorToInt(x), iy = detail::floorToInt(y);
@@ -88,11 +74,10 @@ inline float MipTexture::bilinear(int level, double u, double v) const {
   const int x0 = static_cast<int>(ix & mask);
   const int y0 = static_cast<int>(iy & mask);
   const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
-  const float* texels = img.texels.data();
-  const float t00 = texels[img.index(x0, y0)], t10 = texels[img.index(x1, y0)];
-  const float t01 = texels[img.index(x0, y1)], t11 = texels[img.index(x1, y1)];
-  const float top = t00 + ax * (t10 - t00);
-  const float bottom = t01 + ax * (t11 - t01);
+  const float* r0 = img[y0];
+  const float* r1 = img[y1];
+  const float top = r0[x0] + ax * (r0[x1] - r0[x0]);
+  const float bottom = r1[x0] + ax * (r1[x1] - r1[x0]);
   return top + ay * (bottom - top);
 }
 
