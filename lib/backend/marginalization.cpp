@@ -112,8 +112,9 @@ std::shared_ptr<const MarginalizationPrior> MarginalizationBuilder::marginalize(
       J_ambient.emplace_back(dim, res.cost->parameter_block_sizes()[k]);
       J_ptrs.push_back(J_ambient.back().data());
     }
-    // A residual that does not evaluate (a point behind a camera) carries no information.
-    if (!res.cost->Evaluate(res.blocks.data(), r.data(), J_ptrs.data())) continue;
+    if (!res.cost->Evaluate(res.blocks.data(), r.data(), J_ptrs.data())) {
+      throw std::runtime_error("a residual failed to evaluate during marginalization");
+    }
     double scale = 1.0;
     if (res.loss) {
       double rho[3];

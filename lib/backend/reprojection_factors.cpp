@@ -38,9 +38,7 @@ StereoAnchorFactor::StereoAnchorFactor(const Vec2& xy_anchor, const Vec2& xy_rig
 bool StereoAnchorFactor::Evaluate(double const* const* parameters, double* residuals,
                                   double** jacobians) const {
   const double rho = parameters[0][0];
-  if (!(rho > 0.0)) return false;
   const Vec3 p_c1 = T_c1_c0_ * (bearing_c0_ / rho);
-  if (!(p_c1.z() > kMinPointDepthM)) return false;
   Eigen::Map<Vec2> r(residuals);
   r = sqrt_info_ * (p_c1.head<2>() / p_c1.z() - xy_right_);
   if (jacobians && jacobians[0]) {
@@ -60,14 +58,13 @@ TwoFrameFactor::TwoFrameFactor(const Vec2& xy_anchor, const Vec2& xy_j, const SE
       sqrt_info_(sqrt_info) {}
 
 Vec2 TwoFrameFactor::residual(const SE3& T_w_bi, const SE3& T_w_bj, double rho, Mat26* d_r_d_i,
-                              Mat26* d_r_d_j, Vec2* d_r_d_rho, double* z_cj_m) const {
+                              Mat26* d_r_d_j, Vec2* d_r_d_rho) const {
   const Vec3 p_c0 = bearing_c0_ / rho;
   const Vec3 p_bi = T_b_c0_ * p_c0;
   const Vec3 p_w = T_w_bi * p_bi;
   const Mat3 R_bj_w = T_w_bj.rotation().transpose();
   const Vec3 p_bj = R_bj_w * (p_w - T_w_bj.translation());
   const Vec3 p_cj = T_cj_b_ * p_bj;
-  if (z_cj_m) *z_cj_m = p_cj.z();
   const Vec2 r = sqrt_info_ * (p_cj.head<2>() / p_cj.z() - xy_j_);
   if (!d_r_d_i && !d_r_d_j && !d_r_d_rho) return r;
   const Eigen::Matrix<double, 2, 3> D =
@@ -91,18 +88,15 @@ bool TwoFrameFactor::Evaluate(double const* const* parameters, double* residuals
   const SE3 T_w_bi = poseFromBlock(parameters[0]);
   const SE3 T_w_bj = poseFromBlock(parameters[1]);
   const double rho = parameters[2][0];
-  if (!(rho > 0.0)) return false;
   Eigen::Map<Vec2> r(residuals);
-  double z_cj_m = 0.0;
   if (!jacobians) {
-    r = residual(T_w_bi, T_w_bj, rho, nullptr, nullptr, nullptr, &z_cj_m);
-    return z_cj_m > kMinPointDepthM;
+    r = residual(T_w_bi, T_w_bj, rho);
+    return true;
   }
   Mat26 d_i;
   Mat26 d_j;
   Vec2 d_rho;
-  r = residual(T_w_bi, T_w_bj, rho, &d_i, &d_j, &d_rho, &z_cj_m);
-  if (!(z_cj_m > kMinPointDepthM)) return false;
+  r = residual(T_w_bi, T_w_bj, rho, &d_i, &d_j, &d_rho);
   writePoseJacobian(d_i, T_w_bi.quat(), jacobians[0]);
   writePoseJacobian(d_j, T_w_bj.quat(), jacobians[1]);
   if (jacobians[2]) {

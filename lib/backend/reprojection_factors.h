@@ -20,10 +20,6 @@ using Mat26 = Eigen::Matrix<double, 2, 6>;
 Mat23 normalizedProjectionJacobian(const Vec3& p);
 
 // Residual 1 of paper III.F: anchor left -> anchor right (same time). Parameter: rho.
-// Both factors fail to evaluate (Ceres rejects the step) for a point at or behind a camera:
-// a non-positive inverse depth or a depth below this in the observing camera.
-inline constexpr double kMinPointDepthM = 1e-3;
-
 class StereoAnchorFactor : public ceres::SizedCostFunction<2, 1> {
  public:
   StereoAnchorFactor(const Vec2& xy_anchor, const Vec2& xy_right, const SE3& T_c1_c0,
@@ -45,10 +41,9 @@ class TwoFrameFactor : public ceres::SizedCostFunction<2, imu::kPoseSize, imu::k
   TwoFrameFactor(const Vec2& xy_anchor, const Vec2& xy_j, const SE3& T_b_c0, const SE3& T_b_cj,
                  double sqrt_info);
   // Whitened residual and, when asked, its Jacobians w.r.t. the pose tangents [dp, dtheta] (right
-  // perturbation) of frames i and j and w.r.t. rho, and the point's depth in camera j.
+  // perturbation) of frames i and j and w.r.t. rho.
   Vec2 residual(const SE3& T_w_bi, const SE3& T_w_bj, double rho, Mat26* d_r_d_i = nullptr,
-                Mat26* d_r_d_j = nullptr, Vec2* d_r_d_rho = nullptr,
-                double* z_cj_m = nullptr) const;
+                Mat26* d_r_d_j = nullptr, Vec2* d_r_d_rho = nullptr) const;
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 

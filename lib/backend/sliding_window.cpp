@@ -9,8 +9,6 @@
 
 #include "backend/pixel_deviation.h"
 #include "backend/reprojection_factors.h"
-#include "core/lie.h"
-#include "core/time.h"
 #include "imu/imu_factor.h"
 
 namespace hvio::backend {
@@ -60,7 +58,8 @@ SlidingWindow::SlidingWindow(const BackendParams& params,
 SlidingWindow::~SlidingWindow() = default;
 
 std::unique_ptr<SlidingWindow::Frame> SlidingWindow::makeFrame(
-    int64_t t_ns, const frontend::FrameFeatures& features, const NavState& state) {
+    int64_t t_ns, const frontend::FrameFeatures& features, const NavState& state,
+    const Vec3& w_b_radps) {
   auto f = std::make_unique<Frame>();
   f->t_ns = t_ns;
   f->keyframe = features.stats.keyframe;
@@ -69,6 +68,7 @@ std::unique_ptr<SlidingWindow::Frame> SlidingWindow::makeFrame(
   Eigen::Map<Vec3>(f->speed_bias) = state.v_w_b;
   Eigen::Map<Vec3>(f->speed_bias + 3) = state.bias_gyro_radps;
   Eigen::Map<Vec3>(f->speed_bias + 6) = state.bias_accel_mps2;
+  f->w_b_radps = w_b_radps;
   for (const frontend::FeatureObservation& o : features.features) {
     Observation obs;
     obs.xy = o.xy;
@@ -102,7 +102,7 @@ void SlidingWindow::initialize(std::vector<init::WindowFrame> keyframes) {
     if (k > 0 && !w.imu_from_previous) {
       throw std::invalid_argument("window keyframe without the IMU from the previous one");
     }
-    auto f = makeFrame(w.t_ns, w.features, w.state);
+    auto f = makeFrame(w.t_ns, w.features, w.state, w.w_b_radps);
     f->keyframe = true;  // the initializer's window holds keyframes only
     if (k > 0) f->imu_from_previous = std::move(w.imu_from_previous);
     frames_.push_back(std::move(f));
@@ -251,14 +251,12 @@ std::pair<double, double> SlidingWindow::sigmas(int64_t id, const Track& track) 
   for (auto it = anchor_it + 1; it != frames_.end(); ++it) {
     const auto next = (*it)->observations.find(id);
     if (next == (*it)->observations.end()) continue;
-    // Eq. 18-20 from the anchor frame k to the next window frame that sees the feature, for the
-    // uniform motion between the two (paper Fig. 3): the anchor's estimated velocity and the
-    // constant rate that turns the anchor's estimated attitude into the next frame's. (The rate
-    // measured at the anchor instant carries the rotor vibration.)
+    // Eq. 18-20 from the anchor frame k to the next window frame that sees the feature, with the
+    // current estimate of the anchor's state and its gyro rate minus the gyro bias.
     const NavState s = stateOf(a);
-    const double dt_s = nsToSeconds((*it)->t_ns - a.t_ns);
-    const Vec3 w_b_radps = logQuat(s.q_w_b.conjugate() * stateOf(**it).q_w_b) / dt_s;
-    const CameraMotion motion = cameraMotion(s.q_w_b, s.v_w_b, w_b_radps, calibration_.cam0.T_b_c);
+    const CameraMotion motion =
+        cameraMotion(s.q_w_b, s.v_w_b, a.w_b_radps - s.bias_gyro_radps, calibration_.cam0.T_b_c);
+    const double dt_s = 1e-9 * static_cast<double>((*it)->t_ns - a.t_ns);
     sigma2 = motionFieldSigmaPx(bearingOf(o.xy) / track.inverse_depth, motion, next->second.xy,
                                 dt_s, f0_px_);
     break;
@@ -469,7 +467,9 @@ NavState SlidingWindow::addFrame(int64_t t_ns, const frontend::FrameFeatures& fe
   if (t_ns <= last.t_ns) throw std::invalid_argument("frame time not after the window's newest");
   auto pre = std::make_shared<imu::Preintegration>(
       imu.integrate(last.t_ns, t_ns, biasOf(last.speed_bias), calibration_.imu));
-  auto frame = makeFrame(t_ns, features, imu::predictState(stateOf(last), *pre, g_w_));
+  // The mean rate over the frame interval, as the initializer's frames (init/window_frame.h).
+  auto frame = makeFrame(t_ns, features, imu::predictState(stateOf(last), *pre, g_w_),
+                         imu.meanRateRadps(last.t_ns, t_ns));
   frame->imu_from_previous = std::move(pre);
   frames_.push_back(std::move(frame));
   registerTracks(*frames_.back());

@@ -88,6 +88,7 @@ class SlidingWindow {
     bool keyframe = true;
     double pose[imu::kPoseSize] = {0, 0, 0, 0, 0, 0, 1};
     double speed_bias[imu::kSpeedBiasSize] = {};
+    Vec3 w_b_radps = Vec3::Zero();
     std::shared_ptr<imu::Preintegration> imu_from_previous;
     std::map<int64_t, Observation> observations;  // by feature id
   };
@@ -99,7 +100,7 @@ class SlidingWindow {
   struct VisualResidual;
 
   static std::unique_ptr<Frame> makeFrame(int64_t t_ns, const frontend::FrameFeatures& features,
-                                          const NavState& state);
+                                          const NavState& state, const Vec3& w_b_radps);
   NavState stateOf(const Frame& frame) const;
   // Starts a track for every feature first seen in `frame` (the newest).
   void registerTracks(Frame& frame);
