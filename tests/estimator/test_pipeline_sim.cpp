@@ -5,13 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <string>
 
 #include <yaml-cpp/yaml.h>
 
 #include "estimator/run.h"
 #include "eval/evaluate.h"
+#include "io/asl_files.h"
 #include "io/config.h"
 #include "sim/simulate.h"
 #include "test_utils.h"
@@ -128,6 +132,47 @@ TEST_F(PipelineSim, VioBeatsImuOnly) {
               0.5 * imu_only.metrics.long_term.ate_m.norm)
         << config;
     EXPECT_LT(outcome(config).metrics.long_term.ate_m.norm, 0.3) << config;
+  }
+}
+
+// The IMU ends at 9 s, during the VIO phase, while the images go on to 12 s: the run completes,
+// every frame has a row, and the frames after the last IMU sample hold the last state (there is
+// nothing to propagate with), counted in run.json.
+TEST_F(PipelineSim, ImuEndingDuringVioHoldsTheLastState) {
+  namespace fs = std::filesystem;
+  const std::string cut = *tmp_ / "imu_cut";
+  fs::copy(dataset(), cut, fs::copy_options::recursive);
+  const std::string imu_csv = cut + "/mav0/imu0/data.csv";
+  const std::string text = test::readText(imu_csv);
+  std::ifstream in(imu_csv);
+  std::string line;
+  std::string kept;
+  int64_t t_first_ns = -1;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') {
+      kept += line + "\n";
+      continue;
+    }
+    const int64_t t_ns = std::stoll(line.substr(0, line.find(',')));
+    if (t_first_ns < 0) t_first_ns = t_ns;
+    if (t_ns - t_first_ns <= 9'000'000'000) kept += line + "\n";
+  }
+  ASSERT_LT(kept.size(), text.size());
+  test::writeText(imu_csv, kept);
+
+  const std::string run_dir = *tmp_ / "run_imu_cut";
+  const RunSummary summary = runEstimator({cut, "configs/paper.yaml", {}, run_dir});
+  const YAML::Node run = YAML::LoadFile(run_dir + "/run.json");
+  EXPECT_TRUE(run["init"]["success"].as<bool>());
+  EXPECT_EQ(run["phases"].size(), 3u);
+  const std::vector<NavState> rows = readStateCsv(run_dir + "/trajectory.csv").states;
+  EXPECT_EQ(rows.size(), summary.frames);
+  const size_t held = run["counts"]["frames_without_later_imu"].as<size_t>();
+  // 3 s of frames at 20 Hz after the IMU's end.
+  EXPECT_GE(held, 55u);
+  ASSERT_LT(held, rows.size());
+  for (size_t k = rows.size() - held; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k].p_w_b, rows[rows.size() - held - 1].p_w_b) << k;
   }
 }
 
