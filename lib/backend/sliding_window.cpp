@@ -9,6 +9,7 @@
 
 #include "backend/pixel_deviation.h"
 #include "backend/reprojection_factors.h"
+#include "core/statistics.h"
 #include "imu/imu_factor.h"
 
 namespace hvio::backend {
@@ -19,13 +20,6 @@ double focalPx(const CameraModel& model) { return 0.5 * (model.fu() + model.fv()
 
 SE3 poseOf(const double* block) {
   return SE3(Eigen::Map<const Quat>(block + 3), Eigen::Map<const Vec3>(block));
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "core/statistics.h"
 #include "init/geometry.h"
 #include "init/homography.h"
 #include "init/methods.h"
@@ -21,11 +22,6 @@ struct Plane {
   Vec3 n_c = Vec3::UnitZ();
   double d_m = 1.0;
 };
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 InitResult failed(std::string why) {
   InitResult r;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "backend/sliding_window.h"
+#include "core/statistics.h"
 #include "core/time.h"
 #include "frontend/feature_tracker.h"
 #include "imu/imu_buffer.h"
@@ -147,10 +148,6 @@ inline VioErrors runVio(const SimFlight& f, const backend::BackendParams& params
   }
   if (e.frames == 0) return e;
   e.rmse_m = std::sqrt(sum_sq / e.frames);
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   e.median_sigma_px = median(sigmas);
   e.median_stereo_sigma_px = median(stereo_sigmas);
   e.median_temporal_sigma_px = median(temporal_sigmas);
