@@ -20,12 +20,14 @@ struct ReferenceFrame {
   double t_s;  // mid-exposure time of the left image
 };
 
-// Fast motion close to the lawn (4 blur poses), a helipad flight leg, asphalt at hover.
+// Fast motion close to the lawn (4 blur poses), a helipad flight leg, asphalt at hover, the
+// lawn at rest and at hover (its ray march on a coarse level of the grass relief).
 inline std::vector<ReferenceFrame> referenceFrames() {
   return {{"oblique_lawn", "oblique_takeoff", "lawn", 3.75},
           {"flight_helipad", "long_flight", "helipad", 20.0},
           {"hover_asphalt", "vertical_takeoff", "asphalt", 12.0},
-          {"rest_lawn", "vertical_takeoff", "lawn", 1.0}};
+          {"rest_lawn", "vertical_takeoff", "lawn", 1.0},
+          {"hover_lawn", "vertical_takeoff", "lawn", 15.0}};
 }
 
 inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame) {
