@@ -24,13 +24,30 @@ Pipeline::Pipeline(const EstimatorParams& params, const Calibration& calibration
     : params_(params),
       calibration_(calibration),
       g_w_(0, 0, -params.imu.gravity_mps2),
-      tracker_(params.frontend, calibration),
       imu_only_(params.imu) {
   record_.init.method = init::initMethodName(params.init.method);
 }
 
 void Pipeline::process(const Measurement& measurement) {
-  const int64_t t_ns = measurementTime(measurement);
+  if (const auto* frame = std::get_if<StereoFrame>(&measurement)) {
+    frontend::FrameFeatures features;
+    {
+      ScopedStageTimer timer(&record_.timing_ms, "frontend");
+      if (!tracker_) {
+        tracker_ = std::make_unique<frontend::FeatureTracker>(params_.frontend, calibration_);
+      }
+      features = tracker_->process(*frame);
+    }
+    process(TrackedMeasurement(std::move(features)));
+  } else if (const auto* imu = std::get_if<ImuSample>(&measurement)) {
+    process(TrackedMeasurement(*imu));
+  } else {
+    process(TrackedMeasurement(std::get<RtkSample>(measurement)));
+  }
+}
+
+void Pipeline::process(TrackedMeasurement measurement) {
+  const int64_t t_ns = std::visit([](const auto& m) { return m.t_ns; }, measurement);
   if (!record_.t_first_ns) {
     record_.t_first_ns = t_ns;
     record_.phases.push_back({"imu_only", t_ns, t_ns});
@@ -38,8 +55,8 @@ void Pipeline::process(const Measurement& measurement) {
   record_.t_last_ns = t_ns;
   if (const auto* imu = std::get_if<ImuSample>(&measurement)) {
     onImu(*imu);
-  } else if (const auto* frame = std::get_if<StereoFrame>(&measurement)) {
-    onFrame(*frame);
+  } else if (auto* features = std::get_if<frontend::FrameFeatures>(&measurement)) {
+    onFrame(std::move(*features));
   } else {
     ++record_.counts.rtk_samples;  // RTK is for evaluation only; the estimator never uses it
   }
@@ -55,24 +72,22 @@ void Pipeline::onImu(const ImuSample& sample) {
   processReadyFrames();
 }
 
-void Pipeline::onFrame(const StereoFrame& frame) {
+void Pipeline::onFrame(frontend::FrameFeatures features) {
   ++record_.counts.stereo_frames;
+  const int64_t t_ns = features.t_ns;
   PendingFrame pending;
-  {
-    ScopedStageTimer timer(&record_.timing_ms, "frontend");
-    pending.features = tracker_.process(frame);
-    const frontend::FrameStats& stats = pending.features.stats;
-    pending.stats_row = record_.frame_stats.size();
-    record_.frame_stats.push_back({frame.t_ns, stats, std::nullopt});
-    if (stats.keyframe) ++record_.counts.keyframes;
-    for (const frontend::FeatureObservation& f : pending.features.features) {
-      max_feature_id_ = std::max(max_feature_id_, f.id);
-    }
+  pending.features = std::move(features);
+  const frontend::FrameStats& stats = pending.features.stats;
+  pending.stats_row = record_.frame_stats.size();
+  record_.frame_stats.push_back({t_ns, stats, std::nullopt});
+  if (stats.keyframe) ++record_.counts.keyframes;
+  for (const frontend::FeatureObservation& f : pending.features.features) {
+    max_feature_id_ = std::max(max_feature_id_, f.id);
   }
   pending_.push_back(std::move(pending));
   {
     ScopedStageTimer timer(&record_.timing_ms, "imu");
-    imu_only_.requestState(frame.t_ns);
+    imu_only_.requestState(t_ns);
   }
   processReadyFrames();
 }

@@ -18,6 +18,7 @@
 #include "backend/sliding_window.h"
 #include "core/calibration.h"
 #include "estimator/estimator_params.h"
+#include "estimator/frontend_thread.h"
 #include "estimator/imu_only_phase.h"
 #include "estimator/run_record.h"
 #include "frontend/feature_tracker.h"
@@ -31,7 +32,11 @@ class Pipeline {
  public:
   Pipeline(const EstimatorParams& params, const Calibration& calibration);
 
+  // A measurement of the dataset; stereo frames go through the pipeline's own front end.
   void process(const Measurement& measurement);
+  // A measurement whose frame was tracked elsewhere (FrontendThread); do not mix with the above
+  // in one run: a tracker must see every frame.
+  void process(TrackedMeasurement measurement);
   // End of data: completes every pending state and the phase list.
   void finish();
 
@@ -47,7 +52,7 @@ class Pipeline {
   };
 
   void onImu(const ImuSample& sample);
-  void onFrame(const StereoFrame& frame);
+  void onFrame(frontend::FrameFeatures features);
   // Pairs the IMU-only states that became ready with their pending frames.
   void processReadyFrames();
   void processFrame(PendingFrame frame, const NavState& imu_only_state);
@@ -62,7 +67,7 @@ class Pipeline {
   EstimatorParams params_;
   Calibration calibration_;
   Vec3 g_w_;
-  frontend::FeatureTracker tracker_;
+  std::unique_ptr<frontend::FeatureTracker> tracker_;  // made on the first untracked frame
   ImuOnlyPhase imu_only_;
   imu::ImuBuffer imu_buffer_;
   std::deque<PendingFrame> pending_;

@@ -5,9 +5,9 @@
 #include <spdlog/spdlog.h>
 
 #include "core/error.h"
+#include "estimator/frontend_thread.h"
 #include "estimator/pipeline.h"
 #include "estimator/run_outputs.h"
-#include "estimator/stage_timer.h"
 #include "io/asl_reader.h"
 
 namespace hvio::estimator {
@@ -55,20 +55,21 @@ RunSummary runEstimator(const RunOptions& options, const ProgressFn& progress) {
   RunRecord& record = pipeline.record();
   const size_t total = source->numStereoFrames();
   size_t frames = 0;
-  while (true) {
-    std::optional<Measurement> m;
-    {
-      ScopedStageTimer timer(&record.timing_ms, "read");
-      m = source->next();
+  {
+    const Calibration& calib = source->calibration();
+    FrontendThread tracking(source.get(), params.frontend, calib, [&](const StereoFrame& frame) {
+      checkFrameSize(frame, calib, layout);
+    });
+    while (std::optional<TrackedMeasurement> m = tracking.next()) {
+      const bool frame = std::holds_alternative<frontend::FrameFeatures>(*m);
+      pipeline.process(std::move(*m));
+      if (frame) {
+        ++frames;
+        if (progress) progress(frames, total);
+      }
     }
-    if (!m) break;
-    const auto* frame = std::get_if<StereoFrame>(&*m);
-    if (frame) checkFrameSize(*frame, source->calibration(), layout);
-    pipeline.process(*m);
-    if (frame) {
-      ++frames;
-      if (progress) progress(frames, total);
-    }
+    // The worker's stages overlap the others: the stage times add up to more than the wall time.
+    for (const auto& [stage, ms] : tracking.timingMs()) record.timing_ms[stage] += ms;
   }
   pipeline.finish();
   if (record.counts.imu_samples == 0) {

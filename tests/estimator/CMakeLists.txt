@@ -3,6 +3,7 @@ hvio_add_test(test_run SOURCES test_run.cpp DEPENDS hvio::estimator)
 target_compile_definitions(test_run PRIVATE HVIO_BINARY="$<TARGET_FILE:hvio>")
 add_dependencies(test_run hvio)
 hvio_add_test(test_imu_only_phase SOURCES test_imu_only_phase.cpp DEPENDS hvio::estimator)
+hvio_add_test(test_frontend_thread SOURCES test_frontend_thread.cpp DEPENDS hvio::estimator)
 hvio_add_test(test_configs SOURCES test_configs.cpp DEPENDS hvio::estimator)
 hvio_add_test(test_pipeline_sim SOURCES test_pipeline_sim.cpp
   DEPENDS hvio::estimator hvio::eval hvio::sim)
