@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/error.h"
+#include "core/statistics.h"
 #include "eval/process.h"
 #include "io/atomic_file.h"
 
@@ -117,6 +118,54 @@ void writeChanges(std::ostream& out, const std::vector<CompareRow>& rows,
   for (const std::string& s : sentences) out << s << '\n';
 }
 
+// One line per config over all datasets: how often it ran and initialized, its median ATE and
+// drift, and against the first config on the datasets where both have an ATE: the median change
+// and on how many it was better. With several seeds of a scenario this says whether a difference
+// is systematic or one dataset's luck.
+void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
+                  const std::map<std::string, const CompareRow*>& base, const std::string& first) {
+  std::vector<std::string> configs;
+  for (const CompareRow& r : rows) {
+    if (std::find(configs.begin(), configs.end(), r.config) == configs.end()) {
+      configs.push_back(r.config);
+    }
+  }
+  out << "\n## Summary over datasets\n\n"
+      << "| config | runs ok | initialized | median ATE [m] | median drift [% of distance] | "
+         "median ATE change vs "
+      << first << " | ATE lower than " << first << " |\n|---|---|---|---|---|---|---|\n";
+  for (const std::string& config : configs) {
+    size_t runs = 0, ok = 0, initialized_runs = 0, paired = 0, better = 0;
+    std::vector<double> ate_m, drift_percent, change_percent;
+    for (const CompareRow& r : rows) {
+      if (r.config != config) continue;
+      ++runs;
+      if (!r.metrics) continue;
+      ++ok;
+      if (r.metrics->initialized.value_or(false)) ++initialized_runs;
+      const CompareValues v = compareValues(r.metrics);
+      if (v.ate_rmse_m) ate_m.push_back(*v.ate_rmse_m);
+      if (v.drift_percent) drift_percent.push_back(*v.drift_percent);
+      const auto it = base.find(r.dataset);
+      if (config == first || it == base.end()) continue;
+      const std::optional<double> b = compareValues(it->second->metrics).ate_rmse_m;
+      const std::optional<double> change = relativeChangePercent(b, v.ate_rmse_m);
+      if (!change) continue;
+      ++paired;
+      change_percent.push_back(*change);
+      if (*v.ate_rmse_m < *b) ++better;
+    }
+    const auto medianOf = [](const std::vector<double>& v) {
+      return v.empty() ? std::optional<double>() : std::optional<double>(median(v));
+    };
+    out << "| " << config << " | " << ok << '/' << runs << " | " << initialized_runs << '/' << runs
+        << " | " << number(medianOf(ate_m), 3, "n/a") << " | "
+        << number(medianOf(drift_percent), 3, "n/a") << " | "
+        << (config == first ? std::string("") : percent(medianOf(change_percent))) << " | "
+        << (config == first ? std::string("") : fmt::format("{}/{}", better, paired)) << " |\n";
+  }
+}
+
 void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
   const auto base = baselines(rows);
   const std::string first = rows.empty() ? "" : rows.front().config;
@@ -135,6 +184,10 @@ void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
   const bool several =
       std::any_of(rows.begin(), rows.end(), [&](const CompareRow& r) { return r.config != first; });
   if (several) writeChanges(out, rows, base, first);
+  const bool datasets = std::any_of(rows.begin(), rows.end(), [&](const CompareRow& r) {
+    return r.dataset != rows.front().dataset;
+  });
+  if (datasets) writeSummary(out, rows, base, first);
   bool any_failed = false;
   for (const CompareRow& r : rows) {
     if (r.metrics) continue;
