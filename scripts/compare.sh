@@ -1,18 +1,34 @@
 #!/usr/bin/env bash
-# The comparison behind the README's results table: simulate the scenarios, run the
+# The comparison behind the README's results tables: simulate the scenarios, run the
 # VINS-Fusion-like baseline (pnp + fixed 1.5 px) and the paper system (homography + dynamic) on
 # each (the full comparison also the two ablations), evaluate, and write OUT/compare.md and
 # OUT/compare.csv.
-#   scripts/compare.sh [--short] [OUT]    (default OUT: results/ or results-short/)
+#   scripts/compare.sh [--short | --seeds N] [OUT]
+#     (default OUT: results/, results-short/ or results-seeds/)
 # --short is what CI runs: the two take-off scenarios cut to 12 s.
+# --seeds N: the four take-offs with seeds 1..N each (textures, noise, vibration), all four
+#   configs; compare.md's summary then says how often each config beats the baseline.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-short=0
-if [ "${1:-}" = "--short" ]; then
-  short=1
-  shift
-fi
-out=${1:-$([ $short -eq 1 ] && echo results-short || echo results)}
+mode=full
+seeds=1
+case "${1:-}" in
+  --short)
+    mode=short
+    shift
+    ;;
+  --seeds)
+    mode=seeds
+    seeds=${2:?--seeds needs a number}
+    shift 2
+    ;;
+esac
+case $mode in
+  short) default_out=results-short ;;
+  seeds) default_out=results-seeds ;;
+  *) default_out=results ;;
+esac
+out=${1:-$default_out}
 hvio=./build/hvio
 [ -x "$hvio" ] || bash scripts/build.sh
 
@@ -21,24 +37,39 @@ simulate() {  # name scenario [--set ...]
   local name=$1 scenario=$2
   shift 2
   local extra=()
-  [ $short -eq 1 ] && extra=(--duration 12)
+  [ $mode = short ] && extra=(--duration 12)
   "$hvio" -q simulate --scenario "configs/sim/$scenario.yaml" --out "$out/datasets/$name" \
     "${extra[@]}" "$@" >/dev/null
   datasets+=(--dataset "$out/datasets/$name")
 }
 
+takeoffs() {  # suffix [--seed N]
+  local suffix=$1
+  shift
+  simulate "vertical_helipad$suffix" vertical_takeoff --set scene=helipad "$@"
+  simulate "oblique_asphalt$suffix" oblique_takeoff --set scene=asphalt "$@"
+  simulate "oblique_helipad$suffix" oblique_takeoff --set scene=helipad "$@"
+  simulate "vertical_lawn$suffix" vertical_takeoff --set scene=lawn "$@"
+}
+
 mkdir -p "$out/datasets"
-simulate vertical_helipad vertical_takeoff --set scene=helipad
-simulate oblique_asphalt oblique_takeoff --set scene=asphalt
-if [ $short -eq 0 ]; then
-  simulate oblique_helipad oblique_takeoff --set scene=helipad
-  simulate vertical_lawn vertical_takeoff --set scene=lawn
-  simulate long_flight long_flight
-fi
+case $mode in
+  short)
+    simulate vertical_helipad vertical_takeoff --set scene=helipad
+    simulate oblique_asphalt oblique_takeoff --set scene=asphalt
+    ;;
+  seeds)
+    for seed in $(seq 1 "$seeds"); do takeoffs "_s$seed" --seed "$seed"; done
+    ;;
+  *)
+    takeoffs ""
+    simulate long_flight long_flight
+    ;;
+esac
 configs=(--config configs/baseline.yaml --config configs/paper.yaml)
-# The full comparison adds the two ablations, which separate the initializer's effect from the
-# pixel deviation's.
-if [ $short -eq 0 ]; then
+# The full and seed comparisons add the two ablations, which separate the initializer's effect
+# from the pixel deviation's.
+if [ $mode != short ]; then
   configs+=(--config configs/homography_fixed.yaml --config configs/pnp_dynamic.yaml)
 fi
 "$hvio" -q compare "${datasets[@]}" "${configs[@]}" --out "$out"
