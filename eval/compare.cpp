@@ -118,9 +118,9 @@ void writeChanges(std::ostream& out, const std::vector<CompareRow>& rows,
   for (const std::string& s : sentences) out << s << '\n';
 }
 
-// One line per config over all datasets: how often it ran and initialized, its median ATE and
-// drift, and against the first config on the datasets where both have an ATE: the median change
-// and on how many it was better. With several seeds of a scenario this says whether a difference
+// One line per config over all datasets: how often it ran and initialized, the median of each
+// metric, and against the first config on the datasets where both have an ATE: the median change
+// and on how many it was lower. With several seeds of a scenario this says whether a difference
 // is systematic or one dataset's luck.
 void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
                   const std::map<std::string, const CompareRow*>& base, const std::string& first) {
@@ -130,13 +130,16 @@ void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
       configs.push_back(r.config);
     }
   }
-  out << "\n## Summary over datasets\n\n"
-      << "| config | runs ok | initialized | median ATE [m] | median drift [% of distance] | "
-         "median ATE change vs "
-      << first << " | ATE lower than " << first << " |\n|---|---|---|---|---|---|---|\n";
+  out << "\n## Summary over datasets (medians)\n\n";
+  writeMdHeader(out, {"config", "runs ok", "initialized"},
+                {"ATE change vs " + first, "ATE lower than " + first}, true);
+  const auto medianOf = [](const std::vector<double>& v) {
+    return v.empty() ? std::optional<double>() : std::optional<double>(median(v));
+  };
   for (const std::string& config : configs) {
-    size_t runs = 0, ok = 0, initialized_runs = 0, paired = 0, better = 0;
-    std::vector<double> ate_m, drift_percent, change_percent;
+    size_t runs = 0, ok = 0, initialized_runs = 0, paired = 0, lower = 0;
+    std::vector<std::vector<double>> values(columns().size());
+    std::vector<double> change_percent;
     for (const CompareRow& r : rows) {
       if (r.config != config) continue;
       ++runs;
@@ -144,8 +147,9 @@ void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
       ++ok;
       if (r.metrics->initialized.value_or(false)) ++initialized_runs;
       const CompareValues v = compareValues(r.metrics);
-      if (v.ate_rmse_m) ate_m.push_back(*v.ate_rmse_m);
-      if (v.drift_percent) drift_percent.push_back(*v.drift_percent);
+      for (size_t c = 0; c < columns().size(); ++c) {
+        if (v.*columns()[c].value) values[c].push_back(*(v.*columns()[c].value));
+      }
       const auto it = base.find(r.dataset);
       if (config == first || it == base.end()) continue;
       const std::optional<double> b = compareValues(it->second->metrics).ate_rmse_m;
@@ -153,16 +157,13 @@ void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
       if (!change) continue;
       ++paired;
       change_percent.push_back(*change);
-      if (*v.ate_rmse_m < *b) ++better;
+      if (*v.ate_rmse_m < *b) ++lower;
     }
-    const auto medianOf = [](const std::vector<double>& v) {
-      return v.empty() ? std::optional<double>() : std::optional<double>(median(v));
-    };
     out << "| " << config << " | " << ok << '/' << runs << " | " << initialized_runs << '/' << runs
-        << " | " << number(medianOf(ate_m), 3, "n/a") << " | "
-        << number(medianOf(drift_percent), 3, "n/a") << " | "
-        << (config == first ? std::string("") : percent(medianOf(change_percent))) << " | "
-        << (config == first ? std::string("") : fmt::format("{}/{}", better, paired)) << " |\n";
+        << " |";
+    for (const std::vector<double>& v : values) out << ' ' << number(medianOf(v), 3, "n/a") << " |";
+    out << ' ' << (config == first ? std::string() : percent(medianOf(change_percent))) << " | "
+        << (config == first ? std::string() : fmt::format("{}/{}", lower, paired)) << " |\n";
   }
 }
 

@@ -84,8 +84,13 @@ TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
   EXPECT_NE(md.find("- lawn / baseline: hvio run exited with 1"), std::string::npos) << md;
   // Over both datasets: the baseline ran once of twice; paper is better on the one dataset both
   // have (takeoff, -50 %); the medians are upper medians (of 0.5 and 1: 1).
-  EXPECT_NE(md.find("| baseline | 1/2 | 1/2 | 1.000 | 1.000 |  |  |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| paper | 2/2 | 2/2 | 1.000 | 1.000 | -50.0 % | 1/1 |"), std::string::npos)
+  EXPECT_NE(
+      md.find("| baseline | 1/2 | 1/2 | 0.100 | 0.200 | 0.300 | 1.000 | 1.000 | 2.000 |  |  |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| paper | 2/2 | 2/2 | 1.000 | 1.000 | 1.000 | 1.000 | 1.000 | 2.000 | -50.0 % "
+                    "| 1/1 |"),
+            std::string::npos)
       << md;
 
   const auto csv = readCsv(dir + "/compare.csv");
