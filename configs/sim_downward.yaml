@@ -55,3 +55,13 @@ estimator:
     prior_gyro_bias_radps: 0.01
     prior_accel_bias_mps2: 0.1
     num_threads: 1
+  # Failure detection in the VIO phase (VINS-Fusion's failureDetection()): a failed back-end step
+  # drops the back end and re-initializes from IMU dead reckoning (lib/estimator/README.md).
+  failure:
+    enabled: true                # false: never check, never reset
+    min_tracked_features: 10     # a frame whose solve has fewer features with a depth is lost
+    max_accel_bias_mps2: 2.5     # accelerometer bias norm beyond any MEMS IMU's (VINS-Fusion)
+    max_gyro_bias_radps: 1.0     # gyroscope bias norm limit (VINS-Fusion)
+    max_position_jump_m: 5.0     # position change between consecutive frames (VINS-Fusion)
+    max_speed_mps: 15.0          # speed no micro air vehicle reaches
+    lost_frames: 10              # consecutive lost frames before a reset (0.5 s at 20 Hz)

@@ -365,6 +365,7 @@ void SlidingWindow::optimize() {
   stats.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
   stats.initial_cost = summary.initial_cost;
   stats.final_cost = summary.final_cost;
+  stats.solution_usable = summary.IsSolutionUsable();
   for (auto& f : frames_) Eigen::Map<Quat>(f->pose + 3).normalize();
 
   for (const VisualResidual& r : visual) {

@@ -44,6 +44,7 @@ struct SolveStats {
   double final_cost = 0.0;
   int outliers_removed = 0;  // observations dropped after the solve (> outlier_px)
   bool has_prior = false;    // a marginalization prior took part (else the gauge and bias priors)
+  bool solution_usable = true;  // Ceres' Summary::IsSolutionUsable() (false: the solve failed)
 };
 
 class SlidingWindow {

@@ -10,6 +10,7 @@ EstimatorParams loadEstimatorParams(const Config& config) {
   p.init = init::loadInitParams(estimator.child("init"));
   p.pixel_deviation = backend::loadPixelDeviationParams(estimator.child("pixel_deviation"));
   p.backend = backend::loadBackendParams(estimator.child("backend"));
+  p.failure = loadFailureParams(estimator.child("failure"));
   return p;
 }
 

@@ -4,6 +4,7 @@
 
 #include "backend/backend_params.h"
 #include "backend/pixel_deviation_params.h"
+#include "estimator/failure_detection.h"
 #include "frontend/frontend_params.h"
 #include "imu/imu_params.h"
 #include "init/init_params.h"
@@ -17,10 +18,11 @@ struct EstimatorParams {
   init::InitParams init;
   backend::PixelDeviationParams pixel_deviation;
   backend::BackendParams backend;
+  FailureParams failure;
 };
 
-// Reads estimator.{frontend,imu,init,pixel_deviation,backend}.*; throws InputError on a bad value.
-// Unknown keys are reported by the caller's Config::checkAllKeysUsed().
+// Reads estimator.{frontend,imu,init,pixel_deviation,backend,failure}.*; throws InputError on a bad
+// value. Unknown keys are reported by the caller's Config::checkAllKeysUsed().
 EstimatorParams loadEstimatorParams(const Config& config);
 
 }  // namespace hvio::estimator

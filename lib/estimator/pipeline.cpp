@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <variant>
 
 #include <spdlog/spdlog.h>
@@ -24,7 +25,8 @@ Pipeline::Pipeline(const EstimatorParams& params, const Calibration& calibration
     : params_(params),
       calibration_(calibration),
       g_w_(0, 0, -params.imu.gravity_mps2),
-      imu_only_(params.imu) {
+      imu_only_(params.imu),
+      failure_detector_(params.failure) {
   record_.init.method = init::initMethodName(params.init.method);
 }
 
@@ -113,13 +115,24 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
     return;
   }
   if (stage_ == Stage::kVio) {
-    ScopedStageTimer timer(&record_.timing_ms, "backend");
-    record_.trajectory.push_back(backend_->addFrame(t_ns, frame.features, imu_buffer_));
-    record_.frame_stats[frame.stats_row].sigma_px = backend_->lastSolve().median_sigma_px;
-    imu_buffer_.dropBefore(backend_->oldestTimeNs());
-    return;
+    NavState state;
+    {
+      ScopedStageTimer timer(&record_.timing_ms, "backend");
+      state = backend_->addFrame(t_ns, frame.features, imu_buffer_);
+    }
+    const std::vector<FailureReason> reasons =
+        params_.failure.enabled
+            ? failure_detector_.check(record_.trajectory.back(), state, backend_->lastSolve())
+            : std::vector<FailureReason>();
+    if (reasons.empty()) {
+      record_.trajectory.push_back(state);
+      record_.frame_stats[frame.stats_row].sigma_px = backend_->lastSolve().median_sigma_px;
+      imu_buffer_.dropBefore(backend_->oldestTimeNs());
+      return;
+    }
+    recoverFromFailure(t_ns, reasons);
   }
-  record_.trajectory.push_back(imu_only_state);
+  record_.trajectory.push_back(recovering_ ? deadReckon(t_ns) : imu_only_state);
   if (stage_ == Stage::kImuOnly && climbedToStart(imu_only_state, frame.features)) {
     stage_ = Stage::kInitializing;
     startPhase("initializing", t_ns);
@@ -127,9 +140,12 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
                  params_.init.start_height_m, params_.backend.window_size);
   }
   if (stage_ == Stage::kInitializing) {
-    if (init_window_.empty() || frame.features.stats.keyframe) {
-      addToInitWindow(frame.features, imu_only_state);
-    }
+    // The first window frame of the first initialization has the features by climbedToStart();
+    // after a failure the window waits for them too (the images may still be useless).
+    const bool add = init_window_.empty() ? static_cast<int>(frame.features.features.size()) >=
+                                                params_.init.min_features
+                                          : frame.features.stats.keyframe;
+    if (add) addToInitWindow(frame.features, record_.trajectory.back());
     if (static_cast<int>(init_window_.size()) == params_.backend.window_size) tryInitialize();
   }
   imu_buffer_.dropBefore(init_window_.empty() ? t_ns : init_window_.front().t_ns);
@@ -157,18 +173,49 @@ void Pipeline::addToInitWindow(const frontend::FrameFeatures& features, const Na
   init_window_.push_back(std::move(frame));
 }
 
+NavState Pipeline::deadReckon(int64_t t_ns) const {
+  const NavState& last = record_.trajectory.back();
+  const imu::Preintegration between =
+      imu_buffer_.integrate(last.t_ns, t_ns, biasOf(last), calibration_.imu);
+  return imu::predictState(last, between, g_w_);
+}
+
+void Pipeline::recoverFromFailure(int64_t t_ns, const std::vector<FailureReason>& reasons) {
+  ResetRecord reset;
+  reset.t_ns = t_ns;
+  reset.last_good_t_ns = record_.trajectory.back().t_ns;
+  std::string names;
+  for (FailureReason r : reasons) {
+    reset.reasons.push_back(failureReasonName(r));
+    names += (names.empty() ? "" : ", ") + reset.reasons.back();
+  }
+  reset.reinit.method = record_.init.method;
+  spdlog::warn(
+      "VIO failure at {:.2f} s ({}): back end reset, dead reckoning from {:.2f} s, "
+      "re-initializing",
+      nsToSeconds(t_ns - *record_.t_first_ns), names,
+      nsToSeconds(reset.last_good_t_ns - *record_.t_first_ns));
+  record_.resets.push_back(std::move(reset));
+  backend_.reset();
+  failure_detector_.reset();
+  recovering_ = true;
+  stage_ = Stage::kInitializing;
+  startPhase("initializing", t_ns);
+}
+
 void Pipeline::tryInitialize() {
   init::InitResult result;
   {
     ScopedStageTimer timer(&record_.timing_ms, "init");
     result = init::initialize(params_.init, init_window_, calibration_, g_w_);
   }
-  InitRecord& init = record_.init;
+  InitRecord& init = record_.resets.empty() ? record_.init : record_.resets.back().reinit;
   ++init.attempts;
   if (!result.success) {
     // Every keyframe is an attempt until one succeeds: the first failure is news, the rest detail.
     spdlog::log(init.attempts == 1 ? spdlog::level::info : spdlog::level::debug,
-                "initialization attempt {} failed: {}", init.attempts, result.failure);
+                "{}initialization attempt {} failed: {}", record_.resets.empty() ? "" : "re-",
+                init.attempts, result.failure);
     init.last_failure = result.failure;
     init_window_.erase(init_window_.begin());
     init_window_.front().imu_from_previous.reset();
@@ -182,8 +229,9 @@ void Pipeline::tryInitialize() {
   init.scale = result.scale;
   init.homography_inliers = result.homography_inliers;
   init.homography_indicator = result.homography_indicator;
-  spdlog::info("initialized ({}) after {} attempt(s), window {:.2f}-{:.2f} s", init.method,
-               init.attempts, nsToSeconds(*init.window_t_start_ns - *record_.t_first_ns),
+  spdlog::info("{}initialized ({}) after {} attempt(s), window {:.2f}-{:.2f} s",
+               record_.resets.empty() ? "" : "re-", init.method, init.attempts,
+               nsToSeconds(*init.window_t_start_ns - *record_.t_first_ns),
                nsToSeconds(*init.window_t_end_ns - *record_.t_first_ns));
 
   applyInitialization(result.states);
@@ -203,6 +251,7 @@ void Pipeline::tryInitialize() {
     backend_->initialize(std::move(init_window_));
   }
   init_window_.clear();
+  recovering_ = false;
   stage_ = Stage::kVio;
   startPhase("vio", *init.t_ns);
 }

@@ -5,7 +5,10 @@
 //   2. then the next window_size keyframes are collected and handed to the initializer
 //      (homography, paper III.B-E, or the PnP baseline); their states are replaced by the
 //      initializer's; on failure the oldest keyframe is dropped and the next one retried;
-//   3. then the sliding-window back end (paper III.F) gives the state of every later frame.
+//   3. then the sliding-window back end (paper III.F) gives the state of every later frame;
+//   4. if a back-end step fails (failure_detection.h), the back end is dropped and the pipeline
+//      returns to 2., the frames' states dead-reckoned with the IMU from the last good state, and
+//      the window starts at the first frame with init.min_features features.
 // A frame is processed once the IMU has reached its time, so that its IMU-only state and the
 // pre-integration up to it exist.
 #pragma once
@@ -18,6 +21,7 @@
 #include "backend/sliding_window.h"
 #include "core/calibration.h"
 #include "estimator/estimator_params.h"
+#include "estimator/failure_detection.h"
 #include "estimator/frontend_thread.h"
 #include "estimator/imu_only_phase.h"
 #include "estimator/run_record.h"
@@ -56,6 +60,10 @@ class Pipeline {
   // Pairs the IMU-only states that became ready with their pending frames.
   void processReadyFrames();
   void processFrame(PendingFrame frame, const NavState& imu_only_state);
+  // Drops the back end after a failed step at t_ns and returns to initializing.
+  void recoverFromFailure(int64_t t_ns, const std::vector<FailureReason>& reasons);
+  // The last trajectory row propagated to t_ns with the IMU (after a failure).
+  NavState deadReckon(int64_t t_ns) const;
   bool climbedToStart(const NavState& state, const frontend::FrameFeatures& features) const;
   void addToInitWindow(const frontend::FrameFeatures& features, const NavState& state);
   void tryInitialize();
@@ -75,6 +83,10 @@ class Pipeline {
   Stage stage_ = Stage::kImuOnly;
   std::vector<init::WindowFrame> init_window_;
   std::unique_ptr<backend::SlidingWindow> backend_;
+  FailureDetector failure_detector_;
+  // After a failure until the re-initialization: states by deadReckon(), not the IMU-only phase
+  // (whose dead reckoning from the start has drifted).
+  bool recovering_ = false;
   int64_t max_feature_id_ = -1;
   RunRecord record_;
 };

@@ -1,5 +1,6 @@
 #include "estimator/run_outputs.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 
@@ -7,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/time.h"
+#include "estimator/failure_detection.h"
 #include "io/asl_files.h"
 #include "io/atomic_file.h"
 #include "io/json.h"
@@ -88,6 +90,35 @@ Json alignmentJson(const imu::StaticAlignment& a) {
   return out;
 }
 
+Json resetsJson(const std::vector<ResetRecord>& resets) {
+  Json out = Json::array();
+  for (const ResetRecord& r : resets) {
+    Json reset = Json::object();
+    reset["t_ns"] = r.t_ns;
+    reset["last_good_t_ns"] = r.last_good_t_ns;
+    Json reasons = Json::array();
+    for (const std::string& reason : r.reasons) reasons.push(reason);
+    reset["reasons"] = reasons;
+    reset["init"] = initJson(r.reinit);
+    out.push(reset);
+  }
+  return out;
+}
+
+// Every reason, zeros included, so that a healthy run says so.
+Json failureCountsJson(const std::vector<ResetRecord>& resets) {
+  Json out = Json::object();
+  for (FailureReason reason : kFailureReasons) {
+    const std::string name = failureReasonName(reason);
+    size_t n = 0;
+    for (const ResetRecord& r : resets) {
+      n += static_cast<size_t>(std::count(r.reasons.begin(), r.reasons.end(), name));
+    }
+    out[name] = n;
+  }
+  return out;
+}
+
 }  // namespace
 
 double realTimeFactor(const RunRecord& record, double wall_s) {
@@ -137,6 +168,7 @@ void writeRunJson(const std::string& path, const RunRecord& record, const RunInf
   }
   root["phases"] = phases;
   root["init"] = initJson(record.init);
+  root["resets"] = resetsJson(record.resets);
 
   Json counts = Json::object();
   counts["imu_samples"] = record.counts.imu_samples;
@@ -146,6 +178,8 @@ void writeRunJson(const std::string& path, const RunRecord& record, const RunInf
   counts["features_detected"] = record.counts.features_detected;
   counts["trajectory_rows"] = record.trajectory.size();
   counts["frames_without_later_imu"] = record.counts.frames_without_later_imu;
+  counts["failures"] = failureCountsJson(record.resets);
+  counts["resets"] = record.resets.size();
   root["counts"] = counts;
   root["alignment"] = record.alignment ? alignmentJson(*record.alignment) : Json();
 

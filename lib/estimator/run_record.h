@@ -44,6 +44,15 @@ struct InitRecord {
   std::vector<double> homography_indicator;  // eq. 21 per inlier
 };
 
+// run.json "resets": a failure of the VIO phase (failure_detection.h) and the re-initialization
+// that followed it.
+struct ResetRecord {
+  int64_t t_ns = 0;                  // the frame whose back-end step failed
+  int64_t last_good_t_ns = 0;        // the frame whose state the dead reckoning continues from
+  std::vector<std::string> reasons;  // failureReasonName() of every check that failed
+  InitRecord reinit;                 // its success, attempts and window, as "init"
+};
+
 struct RunCounts {
   size_t imu_samples = 0;
   size_t stereo_frames = 0;
@@ -57,7 +66,8 @@ struct RunRecord {
   std::vector<NavState> trajectory;  // one per stereo frame
   std::vector<FrameStatsRow> frame_stats;
   std::vector<Phase> phases;
-  InitRecord init;
+  InitRecord init;  // the first initialization; a re-initialization is in its ResetRecord
+  std::vector<ResetRecord> resets;
   std::optional<imu::StaticAlignment> alignment;
   RunCounts counts;
   std::optional<int64_t> t_first_ns;  // first and last measurement

@@ -69,9 +69,10 @@ class PipelineSim : public ::testing::Test {
 std::unique_ptr<test::TempDir> PipelineSim::tmp_;
 std::map<std::string, Outcome> PipelineSim::outcomes_;
 
-// The run.json contract of a run that initialized: three contiguous phases, the init window
-// inside the initializing phase and ending when VIO starts.
+// The run.json contract of a run that initialized: no reset, three contiguous phases, the init
+// window inside the initializing phase and ending when VIO starts.
 void expectInitializedRun(const YAML::Node& run, const std::string& method) {
+  EXPECT_EQ(run["counts"]["resets"].as<size_t>(), 0u);
   const YAML::Node init = run["init"];
   EXPECT_EQ(init["method"].as<std::string>(), method);
   ASSERT_TRUE(init["success"].as<bool>()) << init["last_failure"];
