@@ -1,9 +1,9 @@
 // Failure detection and recovery of the whole estimator on a simulated oblique take-off over
-// asphalt (12 s,
-// texture 256: 3 s at rest, then a straight climb at ~1.4 m/s to the end). A copy of the dataset
-// has black stereo images from 7.5 s to 9 s: the back end loses its features, the pipeline must
-// reset, dead-reckon through the rest of the blackout, re-initialize once the images return and
-// end in VIO with a bounded error. The untouched dataset must never trigger a reset.
+// asphalt (12 s, texture 256: 3 s at rest, then a straight climb at ~1.4 m/s to the end). A copy
+// of the dataset has black stereo images from 7.5 s to 9 s: the back end loses its features, the
+// pipeline must reset, dead-reckon through the rest of the blackout, re-initialize once the
+// images return and end in VIO with a bounded error. The untouched dataset must never trigger a
+// reset. (The helipad gives too few stereo matches at the blackout's height to re-initialize.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -287,6 +287,47 @@ TEST_F(PipelineRecovery, DisabledDetectionNeverResets) {
       outcome(blackout(), "configs/paper.yaml", {"estimator.failure.enabled=false"}).run_json;
   EXPECT_EQ(run["counts"]["resets"].as<size_t>(), 0u);
   EXPECT_EQ(run["phases"].size(), 3u);
+}
+
+// A speed limit below the climb's ~1.4 m/s fails every VIO step: the pipeline must reset,
+// re-initialize and fail again over and over, keeping the run.json record consistent (phases
+// alternate and are contiguous, one reset per return to initializing, "init" the first
+// initialization) and the trajectory continuous (a frame moves 7 cm at the climb's speed; a
+// re-initialization anchored away from the dead-reckoned pose would jump by far more than the
+// 0.2 m allowed).
+TEST_F(PipelineRecovery, RepeatedFailuresKeepTheRecordConsistent) {
+  const Outcome& out =
+      outcome(normal(), "configs/paper.yaml", {"estimator.failure.max_speed_mps=0.5"});
+  const YAML::Node run = out.run_json;
+  const YAML::Node resets = run["resets"];
+  ASSERT_GE(resets.size(), 2u);
+  EXPECT_EQ(run["counts"]["resets"].as<size_t>(), resets.size());
+  EXPECT_EQ(run["counts"]["failures"]["speed"].as<size_t>(), resets.size());
+  const YAML::Node phases = run["phases"];
+  EXPECT_EQ(phases[0]["name"].as<std::string>(), "imu_only");
+  // imu_only, then initializing/vio pairs; the last re-initialization may still be collecting.
+  ASSERT_GE(phases.size(), 1 + 2 * resets.size());
+  ASSERT_LE(phases.size(), 3 + 2 * resets.size());
+  for (size_t k = 1; k < phases.size(); ++k) {
+    EXPECT_EQ(phases[k]["name"].as<std::string>(), k % 2 == 1 ? "initializing" : "vio") << k;
+    EXPECT_EQ(ns(phases[k]["t_start_ns"]), ns(phases[k - 1]["t_end_ns"])) << k;
+  }
+  for (size_t r = 0; r < resets.size(); ++r) {
+    EXPECT_EQ(ns(resets[r]["t_ns"]), ns(phases[3 + 2 * r]["t_start_ns"])) << r;
+    bool speed = false;
+    for (const auto& reason : resets[r]["reasons"]) speed |= reason.as<std::string>() == "speed";
+    EXPECT_TRUE(speed) << r;
+    if (r + 1 < resets.size()) {
+      ASSERT_TRUE(resets[r]["init"]["success"].as<bool>()) << r;
+      EXPECT_EQ(ns(resets[r]["init"]["t_ns"]), ns(phases[4 + 2 * r]["t_start_ns"])) << r;
+    }
+  }
+  EXPECT_EQ(ns(run["init"]["t_ns"]),
+            ns(outcome(normal(), "configs/paper.yaml").run_json["init"]["t_ns"]));
+  EXPECT_EQ(out.trajectory.size(), run["counts"]["stereo_frames"].as<size_t>());
+  for (size_t k = 1; k < out.trajectory.size(); ++k) {
+    EXPECT_LT((out.trajectory[k].p_w_b - out.trajectory[k - 1].p_w_b).norm(), 0.2) << k;
+  }
 }
 
 }  // namespace
