@@ -1,6 +1,7 @@
-// Frames rendered by the simulator before its speed-ups (tests/sim/data/reference_*.png): a
-// faster renderer must draw the same images. Half the default resolution and small textures
-// keep the test short; the code paths are those of the full-size images.
+// Frames rendered by the simulator before its speed-ups (tests/sim/data/reference_*.png; the
+// hover_lawn frame was added later, drawn by the sped-up renderer, which draws the other four
+// identically): a faster renderer must draw the same images. Half the default resolution and small
+// textures keep the test short; the code paths are those of the full-size images.
 #pragma once
 
 #include <string>
