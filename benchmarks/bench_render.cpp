@@ -26,8 +26,12 @@ struct Setup {
   }
 };
 
-void renderPair(benchmark::State& state, SceneType type, double height_m, double speed_mps) {
+// cached: through an AlbedoCache shared by both cameras and kept across iterations, as
+// hvio simulate renders; the rig moves 5 cm per iteration, so the cache also fills.
+void renderPair(benchmark::State& state, SceneType type, double height_m, double speed_mps,
+                bool cached = false) {
   const Setup setup(type);
+  const AlbedoCache cache(*setup.scene, 256 << 20);
   const Illumination illumination(setup.params.illumination, 1);
   const CameraRenderer left(setup.calib.cam0.model, setup.params.render, 1.0);
   const CameraRenderer right(setup.calib.cam1.model, setup.params.render, 0.96);
@@ -46,7 +50,8 @@ void renderPair(benchmark::State& state, SceneType type, double height_m, double
         const double a = (j + 0.5) / n;
         poses.push_back(SE3(begin.quat(), (1 - a) * begin.translation() + a * end.translation()));
       }
-      benchmark::DoNotOptimize(cam->render(*setup.scene, illumination, poses, 0.05 * frame, frame));
+      benchmark::DoNotOptimize(cam->render(*setup.scene, cached ? &cache : nullptr, illumination,
+                                           poses, 0.05 * frame, frame));
     }
     ++frame;
   }
@@ -66,13 +71,25 @@ void renderAsphaltFlight10m(benchmark::State& state) {
   renderPair(state, SceneType::kAsphalt, 10.0, 8.0);
 }
 void renderLawnHover5m(benchmark::State& state) { renderPair(state, SceneType::kLawn, 5.0, 0.0); }
+void renderHelipadHover5mCached(benchmark::State& state) {
+  renderPair(state, SceneType::kHelipad, 5.0, 0.0, true);
+}
+void renderAsphaltFlight10mCached(benchmark::State& state) {
+  renderPair(state, SceneType::kAsphalt, 10.0, 8.0, true);
+}
+void renderLawnRestCached(benchmark::State& state) {
+  renderPair(state, SceneType::kLawn, 0.18, 0.0, true);
+}
+void renderLawnHover5mCached(benchmark::State& state) {
+  renderPair(state, SceneType::kLawn, 5.0, 0.0, true);
+}
 
 void pngEncode(benchmark::State& state) {
   const Setup setup(SceneType::kHelipad);
   const Illumination illumination(setup.params.illumination, 1);
   const CameraRenderer left(setup.calib.cam0.model, setup.params.render, 1.0);
   const cv::Mat1b image =
-      left.render(*setup.scene, illumination,
+      left.render(*setup.scene, nullptr, illumination,
                   {SE3(hvio::Quat::Identity(), Vec3(0, 0, 5)) * setup.calib.cam0.T_b_c}, 0.0, 1);
   std::vector<uint8_t> buffer;
   for (auto _ : state) {
@@ -86,6 +103,10 @@ BENCHMARK(renderHelipadFlight10m)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderHelipadRest)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderAsphaltFlight10m)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderLawnHover5m)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderHelipadHover5mCached)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderAsphaltFlight10mCached)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderLawnRestCached)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderLawnHover5mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(pngEncode)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -94,9 +94,9 @@ int CameraRenderer::blurSamples(const Scene& scene, const SE3& T_w_c_begin,
   return std::clamp(n, 1, params_.max_blur_samples);
 }
 
-cv::Mat1b CameraRenderer::render(const Scene& scene, const Illumination& illumination,
-                                 const std::vector<SE3>& T_w_c, double t_s,
-                                 uint64_t noise_seed) const {
+cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_cache,
+                                 const Illumination& illumination, const std::vector<SE3>& T_w_c,
+                                 double t_s, uint64_t noise_seed) const {
   const int w = model_.width(), h = model_.height();
   const size_t n = T_w_c.size();
   std::vector<Mat3> R_w_c(n);
@@ -118,6 +118,7 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const Illumination& illumin
   // Rows are independent (each has its own noise stream), so any number of threads renders
   // the same image.
   auto render_rows = [&](int v_begin, int v_end) {
+    AlbedoSampler albedo(scene, albedo_cache);
     for (int v = v_begin; v < v_end; ++v) {
       cv::RNG rng(noise_seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(v));
       cv::Mat1f normal(1, w);
@@ -163,7 +164,7 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const Illumination& illumin
           const double footprint_m =
               t * pixel_angle * filter_px / std::sqrt(std::max(std::abs(d_w.z()), 1e-3));
           const Vec3 hit = o_w[s] + t * d_w;
-          sum += scene.albedo(hit.x(), hit.y(), footprint_m);
+          sum += albedo(hit.x(), hit.y(), footprint_m);
         }
         double dn = dn_scale * vignette_[i] * irradiance * sum / static_cast<double>(n);
         if (noisy) {

@@ -11,6 +11,7 @@
 
 #include "core/camera.h"
 #include "core/lie.h"
+#include "sim/albedo_cache.h"
 #include "sim/scene.h"
 #include "sim/texture.h"
 
@@ -67,9 +68,11 @@ class CameraRenderer {
 
   // Renders the image seen through poses T_w_c equally spaced over the exposure (one pose:
   // no motion blur). t_s drives the illumination; noise_seed the sensor noise (no noise if
-  // read and shot noise are zero).
-  cv::Mat1b render(const Scene& scene, const Illumination& illumination,
-                   const std::vector<SE3>& T_w_c, double t_s, uint64_t noise_seed) const;
+  // read and shot noise are zero). The albedo comes from albedo_cache, a cache of the scene's
+  // albedo, or straight from the scene if it is null.
+  cv::Mat1b render(const Scene& scene, const AlbedoCache* albedo_cache,
+                   const Illumination& illumination, const std::vector<SE3>& T_w_c, double t_s,
+                   uint64_t noise_seed) const;
 
   const CameraModel& model() const { return model_; }
 

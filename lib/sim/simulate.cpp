@@ -195,8 +195,9 @@ int64_t ratio(const ConfigSection& section, const std::string& key, int64_t peri
 }  // namespace
 
 cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
-                         const Illumination& illumination, const Trajectory& trajectory,
-                         const SE3& T_b_c, double t_s, double exposure_s, uint64_t noise_seed) {
+                         const AlbedoCache* albedo_cache, const Illumination& illumination,
+                         const Trajectory& trajectory, const SE3& T_b_c, double t_s,
+                         double exposure_s, uint64_t noise_seed) {
   auto pose = [&](double t) {
     const TrajectoryPoint p = trajectory.evaluate(t);
     return SE3(p.q_w_b, p.p_w_b) * T_b_c;
@@ -207,7 +208,7 @@ cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
   std::vector<SE3> T_w_c;
   T_w_c.reserve(n);
   for (int j = 0; j < n; ++j) T_w_c.push_back(pose(t_s + ((j + 0.5) / n - 0.5) * exposure_s));
-  return renderer.render(scene, illumination, T_w_c, t_s, noise_seed);
+  return renderer.render(scene, albedo_cache, illumination, T_w_c, t_s, noise_seed);
 }
 
 SimParams loadSimParams(const ConfigSection& root) {
@@ -234,6 +235,7 @@ SimParams loadSimParams(const ConfigSection& root) {
   loadVibration(trajectory.child("vibration"), &p.vibration);
   loadRig(root.child("camera"), &p.rig);
   loadRender(root.child("render"), 1.0 / p.rig.rate_hz, &p.render);
+  getNonNegative(root.child("render"), "albedo_cache_mb", &p.albedo_cache_mb);
   loadIllumination(root.child("illumination"), &p.illumination);
   loadImu(root.child("imu"), &p.imu);
   loadRtk(root.child("rtk"), &p.rtk);
@@ -291,6 +293,12 @@ void simulate(const SimParams& params, const std::string& out_dir,
   const Illumination illumination(params.illumination, params.seed);
   const CameraRenderer left(calib.cam0.model, params.render, 1.0);
   const CameraRenderer right(calib.cam1.model, params.render, params.rig.right_gain);
+  // Both cameras and all frames share the cache: they see the same ground.
+  std::unique_ptr<AlbedoCache> albedo_cache;
+  if (params.albedo_cache_mb > 0.0) {
+    albedo_cache =
+        std::make_unique<AlbedoCache>(*scene, static_cast<size_t>(params.albedo_cache_mb * 1e6));
+  }
   ImuSimulator imu(params.imu, trajectory.gravityMps2(), params.seed);
   RtkSimulator rtk(params.rtk, params.seed);
 
@@ -329,10 +337,10 @@ void simulate(const SimParams& params, const std::string& out_dir,
     const uint64_t noise_seed = params.seed * 1000003ull + static_cast<uint64_t>(k) * 2;
     StereoFrame frame;
     frame.t_ns = t_ns;
-    frame.left = renderExposure(left, *scene, illumination, trajectory, calib.cam0.T_b_c, t_s,
-                                exposure_s, noise_seed);
-    frame.right = renderExposure(right, *scene, illumination, trajectory, calib.cam1.T_b_c, t_s,
-                                 exposure_s, noise_seed + 1);
+    frame.left = renderExposure(left, *scene, albedo_cache.get(), illumination, trajectory,
+                                calib.cam0.T_b_c, t_s, exposure_s, noise_seed);
+    frame.right = renderExposure(right, *scene, albedo_cache.get(), illumination, trajectory,
+                                 calib.cam1.T_b_c, t_s, exposure_s, noise_seed + 1);
     writer.addStereoFrame(frame);
     ++frames_done;
     if (progress) progress(frames_done, num_frames);

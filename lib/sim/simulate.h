@@ -48,6 +48,9 @@ struct SimParams {
   VibrationParams vibration;
   StereoRigParams rig;
   CameraRenderParams render;
+  // Memory for the albedo cache (render.albedo_cache_mb, e.g. 256: the fast mode); 0 evaluates
+  // the scene's albedo at every sample, as the datasets of the results were drawn.
+  double albedo_cache_mb = 0.0;
   IlluminationParams illumination;
   ImuParams imu;
   RtkParams rtk;
@@ -67,8 +70,9 @@ std::unique_ptr<Scene> makeScene(const SimParams& params);
 // One camera's image with time stamp t_s in the middle of the exposure: as many sub-exposure
 // poses, evenly spread over it, as the image motion needs (CameraRenderer::blurSamples).
 cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
-                         const Illumination& illumination, const Trajectory& trajectory,
-                         const SE3& T_b_c, double t_s, double exposure_s, uint64_t noise_seed);
+                         const AlbedoCache* albedo_cache, const Illumination& illumination,
+                         const Trajectory& trajectory, const SE3& T_b_c, double t_s,
+                         double exposure_s, uint64_t noise_seed);
 
 // Writes the ASL dataset to out_dir through hvio::AslWriter (nothing under out_dir until it
 // is complete). progress(frames_done, frames_total) may be empty.

@@ -31,7 +31,9 @@ inline std::vector<ReferenceFrame> referenceFrames() {
           {"hover_lawn", "vertical_takeoff", "lawn", 15.0}};
 }
 
-inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame) {
+// cached: albedo through an AlbedoCache (as hvio simulate does by default) instead of the
+// scene's per-sample albedo the references were drawn with.
+inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached = false) {
   const sim::SimParams params = loadScenario(
       "configs/sim/" + frame.scenario + ".yaml",
       {"camera.width=320", "camera.height=200", "scene_texture.size=512", "scene=" + frame.scene});
@@ -40,8 +42,9 @@ inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame) {
   const sim::Trajectory trajectory = sim::makeTrajectory(params, *scene);
   const sim::Illumination illumination(params.illumination, params.seed);
   const sim::CameraRenderer renderer(calib.cam0.model, params.render, 1.0);
-  return sim::renderExposure(renderer, *scene, illumination, trajectory, calib.cam0.T_b_c,
-                             frame.t_s, params.render.exposure_ms * 1e-3, 12345);
+  const sim::AlbedoCache cache(*scene, 64 << 20);
+  return sim::renderExposure(renderer, *scene, cached ? &cache : nullptr, illumination, trajectory,
+                             calib.cam0.T_b_c, frame.t_s, params.render.exposure_ms * 1e-3, 12345);
 }
 
 }  // namespace hvio::test

@@ -76,6 +76,7 @@ TEST(SimParams, InvalidValuesNameTheirKey) {
            {"render.exposure_ms=60", "render.exposure_ms"},
            {"render.max_blur_samples=0", "render.max_blur_samples"},
            {"render.threads=0", "render.threads"},
+           {"render.albedo_cache_mb=-1", "render.albedo_cache_mb"},
            {"scene_texture.size=1000", "scene_texture.size"},
            {"trajectory.waypoints=[0, 0, 0, 1]", "trajectory.waypoints"},
            {"trajectory.waypoints=[0, 0, 0, 1, 0, 0, 0, 0, 2, 0]", "trajectory.waypoints"},

@@ -156,15 +156,21 @@ TEST(Renderer, GroundTargetCornerLandsOnItsProjection) {
     Vec2 uv;
     ASSERT_TRUE(model.project(T_w_c.inverse() * p_w, &uv));
     ASSERT_TRUE(model.isInImage(uv, 20.0));
-    const cv::Mat1b image = renderer.render(*setup.scene, illumination, {T_w_c}, 0.0, 7);
-    // Start 2 px off so the refinement has to find the corner in the image.
-    std::vector<cv::Point2f> corner = {
-        cv::Point2f(static_cast<float>(uv.x() + 1.5), static_cast<float>(uv.y() - 1.5))};
-    cv::cornerSubPix(image, corner, cv::Size(5, 5), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-4));
-    // The bound: 0.5 px.
-    EXPECT_LT(std::hypot(corner[0].x - uv.x(), corner[0].y - uv.y()), 0.5)
-        << "projection " << uv.transpose() << " found " << corner[0];
+    // Per-sample albedo and through the cache (hvio simulate's default).
+    const AlbedoCache cache(*setup.scene, 64 << 20);
+    for (const AlbedoCache* albedo_cache : {static_cast<const AlbedoCache*>(nullptr), &cache}) {
+      const cv::Mat1b image =
+          renderer.render(*setup.scene, albedo_cache, illumination, {T_w_c}, 0.0, 7);
+      // Start 2 px off so the refinement has to find the corner in the image.
+      std::vector<cv::Point2f> corner = {
+          cv::Point2f(static_cast<float>(uv.x() + 1.5), static_cast<float>(uv.y() - 1.5))};
+      cv::cornerSubPix(image, corner, cv::Size(5, 5), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-4));
+      // The bound: 0.5 px.
+      EXPECT_LT(std::hypot(corner[0].x - uv.x(), corner[0].y - uv.y()), 0.5)
+          << "projection " << uv.transpose() << " found " << corner[0] << " cached "
+          << (albedo_cache != nullptr);
+    }
   }
 }
 
@@ -209,7 +215,8 @@ TEST(Renderer, DefocusBlursTheGroundCloseToTheLens) {
   auto detail = [&](const CameraRenderParams& params) {
     const CameraRenderer renderer(setup.calib.cam0.model, params, 1.0);
     cv::Mat laplacian;
-    cv::Laplacian(renderer.render(*setup.scene, illumination, {T_w_c}, 0.0, 1), laplacian, CV_32F);
+    cv::Laplacian(renderer.render(*setup.scene, nullptr, illumination, {T_w_c}, 0.0, 1), laplacian,
+                  CV_32F);
     return cv::norm(laplacian, cv::NORM_L1);
   };
   EXPECT_LT(detail(setup.params.render), 0.5 * detail(pinhole));
@@ -232,6 +239,35 @@ TEST(Renderer, DrawsTheReferenceFramesOfTheUnoptimisedRenderer) {
     double max_difference = 0.0;
     cv::minMaxLoc(difference, nullptr, &max_difference);
     EXPECT_LE(max_difference, 1.0) << frame.name;
+  }
+}
+
+double meanAbsLaplacian(const cv::Mat1b& image) {
+  cv::Mat laplacian;
+  cv::Laplacian(image, laplacian, CV_32F);
+  return cv::mean(cv::abs(laplacian))[0];
+}
+
+// The albedo cache draws what the per-sample albedo draws, up to the filtering: the same
+// brightness, the same content and nearly as much detail. Measured on the reference frames:
+// mean within 0.18 gray levels; mean |difference| 0.07-0.29 standard deviations of the image
+// (largest at rest on the lawn, where the texels of the finest level are half the grain);
+// mean |Laplacian| 83-102 % of the per-sample albedo's.
+TEST(Renderer, AlbedoCacheDrawsTheSameGround) {
+  for (const test::ReferenceFrame& frame : test::referenceFrames()) {
+    const cv::Mat1b exact = test::renderReferenceFrame(frame);
+    const cv::Mat1b cached = test::renderReferenceFrame(frame, true);
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(exact, mean, stddev);
+    EXPECT_NEAR(cv::mean(cached)[0], mean[0], 0.5) << frame.name;
+    // Two unrelated images of these statistics would differ by 2 / sqrt(pi) = 1.13 standard
+    // deviations on average: a third of that still means the same ground.
+    cv::Mat difference;
+    cv::absdiff(exact, cached, difference);
+    EXPECT_LT(cv::mean(difference)[0], 0.35 * stddev[0]) << frame.name;
+    const double detail = meanAbsLaplacian(cached) / meanAbsLaplacian(exact);
+    EXPECT_GT(detail, 0.75) << frame.name;
+    EXPECT_LT(detail, 1.1) << frame.name;
   }
 }
 
@@ -272,6 +308,23 @@ TEST(Simulate, ThreadCountDoesNotChangeTheOutput) {
   simulateShort(dir / "one", {"seed=2", "duration_s=0.2"});
   simulateShort(dir / "three", {"seed=2", "duration_s=0.2", "render.threads=3"});
   EXPECT_TRUE(readTree(dir / "one") == readTree(dir / "three"));
+}
+
+// The albedo cache's tiles are computed by whichever thread needs them first and evicted when
+// the cache is full (1 MB holds 59 tiles, fewer than one 640x400 frame needs); neither may change
+// a pixel.
+TEST(Simulate, AlbedoCacheOutputDoesNotDependOnThreadsOrEviction) {
+  test::TempDir dir;
+  const std::vector<std::string> full_size = {"camera.width=640", "camera.height=400",
+                                              "duration_s=0.1", "seed=2"};
+  auto run = [&](const std::string& name, std::vector<std::string> extra) {
+    extra.insert(extra.end(), full_size.begin(), full_size.end());
+    simulateShort(dir / name, extra);
+    return readTree(dir / name);
+  };
+  const auto cached = run("cached", {"render.albedo_cache_mb=256"});
+  EXPECT_TRUE(cached == run("small", {"render.albedo_cache_mb=1", "render.threads=3"}));
+  EXPECT_FALSE(cached == run("exact", {}));
 }
 
 TEST(Simulate, EveryScenePlaneAndLawnRenders) {

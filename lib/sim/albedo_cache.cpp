@@ -1,0 +1,114 @@
+#include "sim/albedo_cache.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace hvio::sim {
+namespace {
+
+constexpr int kStride = AlbedoCache::kStride;
+constexpr size_t kTileBytes = sizeof(float) * kStride * kStride;
+// log2(kLevel0TexelM).
+constexpr double kLog2Level0TexelM = -12.0;
+
+double texelM(int level) { return std::ldexp(AlbedoCache::kLevel0TexelM, level); }
+
+// log2 of a positive normal number from its exponent bits and the series of
+// log2((1 + t) / (1 - t)) for its mantissa m = (1 + t) / (1 - t) in [1, 2): within 2e-6 of
+// std::log2 at a fraction of its cost (rendering takes one per sample), and the level blend
+// weight needs no more.
+double fastLog2(double x) {
+  uint64_t bits = 0;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int exponent = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+  bits = (bits & 0x000fffffffffffffull) | 0x3ff0000000000000ull;
+  double m = 0.0;
+  std::memcpy(&m, &bits, sizeof m);
+  const double t = (m - 1.0) / (m + 1.0), t2 = t * t;
+  // 2 / ln 2 * (t + t^3 / 3 + t^5 / 5 + t^7 / 7 + t^9 / 9), t < 1/3.
+  const double series =
+      2.8853900817779268 +
+      t2 * (0.9617966939259756 +
+            t2 * (0.5770780163555854 + t2 * (0.41219858311113244 + t2 * 0.32059889797532524)));
+  return exponent + t * series;
+}
+
+uint64_t tileKey(int level, int64_t tile_x, int64_t tile_y) {
+  // 29 bits per tile index cover +-2^28 tiles: +-65 km at level 0.
+  constexpr uint64_t kMask = (1ull << 29) - 1;
+  return (static_cast<uint64_t>(level) << 58) | ((static_cast<uint64_t>(tile_x) & kMask) << 29) |
+         (static_cast<uint64_t>(tile_y) & kMask);
+}
+
+}  // namespace
+
+AlbedoCache::AlbedoCache(const Scene& scene, size_t max_bytes)
+    : scene_(scene), max_tiles_(std::max<size_t>(max_bytes / kTileBytes, 2 * kLevels)) {
+  for (int level = 0; level < kLevels; ++level) inv_texel_m_[level] = 1.0 / texelM(level);
+}
+
+size_t AlbedoCache::tileCount() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return tiles_.size();
+}
+
+std::shared_ptr<const std::vector<float>> AlbedoCache::tile(int level, int64_t tile_x,
+                                                            int64_t tile_y) const {
+  const uint64_t key = tileKey(level, tile_x, tile_y);
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = tiles_.find(key);
+    if (it != tiles_.end()) {
+      it->second.last_used = ++clock_;
+      return it->second.texels;
+    }
+  }
+  // Computed without the lock so that threads missing different tiles do not wait for each
+  // other; two threads missing the same tile compute the same values.
+  auto texels = std::make_shared<const std::vector<float>>(computeTile(level, tile_x, tile_y));
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (tiles_.size() >= max_tiles_) evictOldestHalf();
+  Tile& entry = tiles_.try_emplace(key, Tile{texels, 0}).first->second;
+  entry.last_used = ++clock_;
+  return entry.texels;
+}
+
+std::vector<float> AlbedoCache::computeTile(int level, int64_t tile_x, int64_t tile_y) const {
+  const double texel_m = texelM(level);
+  std::vector<float> texels(static_cast<size_t>(kStride) * kStride);
+  for (int j = 0; j < kStride; ++j) {
+    const double y_m = (static_cast<double>(tile_y * kTileTexels + j) + 0.5) * texel_m;
+    for (int i = 0; i < kStride; ++i) {
+      const double x_m = (static_cast<double>(tile_x * kTileTexels + i) + 0.5) * texel_m;
+      texels[static_cast<size_t>(j) * kStride + i] =
+          static_cast<float>(scene_.albedo(x_m, y_m, kTexelFilter * texel_m));
+    }
+  }
+  return texels;
+}
+
+void AlbedoCache::evictOldestHalf() const {
+  std::vector<uint64_t> stamps;
+  stamps.reserve(tiles_.size());
+  for (const auto& [key, entry] : tiles_) stamps.push_back(entry.last_used);
+  auto median = stamps.begin() + static_cast<std::ptrdiff_t>(stamps.size() / 2);
+  std::nth_element(stamps.begin(), median, stamps.end());
+  const uint64_t oldest_kept = *median;
+  // Readers hold their current tiles by shared pointer, so erasing one they use is safe.
+  for (auto it = tiles_.begin(); it != tiles_.end();) {
+    it = it->second.last_used < oldest_kept ? tiles_.erase(it) : std::next(it);
+  }
+}
+
+double AlbedoCache::Reader::albedo(double x_m, double y_m, double footprint_m) {
+  const double lod = fastLog2(std::max(footprint_m, 1e-12)) - kLog2Level0TexelM;
+  if (lod <= 0.0) return bilinear(0, x_m, y_m);
+  if (lod >= kLevels - 1) return bilinear(kLevels - 1, x_m, y_m);
+  const int l0 = static_cast<int>(lod);
+  const double w = lod - l0;
+  const double a = bilinear(l0, x_m, y_m);
+  return a + w * (bilinear(l0 + 1, x_m, y_m) - a);
+}
+
+}  // namespace hvio::sim

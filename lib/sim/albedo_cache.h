@@ -1,0 +1,118 @@
+// The scene's filtered albedo baked lazily into a world-aligned mip pyramid of tiles, so that
+// a pixel costs one trilinear lookup instead of the scene's dozen texture samples, mixes and
+// markings. The ground seen by one frame is seen again by the other camera and by the next
+// frames (hover, slow flight), so each tile is computed once and reused many times.
+//
+// Level L has texels of kLevel0TexelM * 2^L with centres at (i + 1/2) texels; a texel holds
+// Scene::albedo at its centre over a footprint of kTexelFilter texels. A lookup blends the two
+// levels whose texels bracket the footprint (trilinear mip-mapping), as MipTexture does for
+// one texture layer. Tiles are pure functions of (level, tile index): the images do not depend
+// on the order of lookups, the thread count or the eviction.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
+
+#include "sim/scene.h"
+#include "sim/texture.h"
+
+namespace hvio::sim {
+
+class AlbedoCache {
+ public:
+  static constexpr int kTileShift = 6;
+  static constexpr int kTileTexels = 1 << kTileShift;  // tile side
+  static constexpr int kStride = kTileTexels + 1;      // a row and a column for bilinear
+  static constexpr int kLevels = 24;                   // 2^-12 m to 2^11 m texels
+  static constexpr double kLevel0TexelM = 1.0 / 4096.0;
+  // Half a texel: the bilinear reconstruction between texels widens the filter again. On the
+  // lawn take-off (sensor noise off) the images keep 78-95 % of the detail (mean |Laplacian|)
+  // of per-sample albedo, against 65-73 % with a filter of one texel. Twice as many texels per
+  // footprint kept 83-89 % but made the lookups as slow as per-sample albedo (four times the
+  // memory traffic).
+  static constexpr double kTexelFilter = 0.5;
+
+  // max_bytes bounds the memory of the tiles (but never below two tiles per level). Too small
+  // a cache only recomputes tiles: it draws the same images.
+  AlbedoCache(const Scene& scene, size_t max_bytes);
+
+  // One rendering thread's view: remembers the tile each level used last, so neighbouring
+  // pixels find their tile without the lock. Not shared between threads.
+  class Reader {
+   public:
+    explicit Reader(const AlbedoCache& cache) : cache_(cache) {}
+    // Mean albedo over a footprint of side footprint_m around (x, y), as Scene::albedo.
+    double albedo(double x_m, double y_m, double footprint_m);
+
+   private:
+    struct Current {
+      int64_t tile_x = 0, tile_y = 0;
+      std::shared_ptr<const std::vector<float>> texels;  // null before the first lookup
+    };
+    // Inline: rendering calls it twice per sample.
+    double bilinear(int level, double x_m, double y_m) {
+      const double inv_texel = cache_.inv_texel_m_[level];
+      // Texel centres sit at integer + 0.5.
+      const double u = x_m * inv_texel - 0.5, v = y_m * inv_texel - 0.5;
+      const int64_t iu = detail::floorToInt(u), iv = detail::floorToInt(v);
+      const float au = static_cast<float>(u - static_cast<double>(iu));
+      const float av = static_cast<float>(v - static_cast<double>(iv));
+      // Arithmetic shifts: floor division by the tile size, also for negative indices.
+      const int64_t tile_x = iu >> kTileShift, tile_y = iv >> kTileShift;
+      Current& current = current_[level];
+      if (!current.texels || current.tile_x != tile_x || current.tile_y != tile_y) {
+        current = {tile_x, tile_y, cache_.tile(level, tile_x, tile_y)};
+      }
+      const float* r0 = current.texels->data() + (iv - (tile_y << kTileShift)) * kStride +
+                        (iu - (tile_x << kTileShift));
+      const float* r1 = r0 + kStride;
+      const float top = r0[0] + au * (r0[1] - r0[0]);
+      const float bottom = r1[0] + au * (r1[1] - r1[0]);
+      return top + av * (bottom - top);
+    }
+
+    const AlbedoCache& cache_;
+    Current current_[kLevels];
+  };
+
+  size_t tileCount() const;
+
+ private:
+  struct Tile {
+    std::shared_ptr<const std::vector<float>> texels;
+    uint64_t last_used = 0;
+  };
+
+  std::shared_ptr<const std::vector<float>> tile(int level, int64_t tile_x, int64_t tile_y) const;
+  std::vector<float> computeTile(int level, int64_t tile_x, int64_t tile_y) const;
+  void evictOldestHalf() const;
+
+  const Scene& scene_;
+  double inv_texel_m_[kLevels];
+  size_t max_tiles_;
+  mutable std::mutex mutex_;
+  mutable std::unordered_map<uint64_t, Tile> tiles_;
+  mutable uint64_t clock_ = 0;
+};
+
+// Albedo lookups of one rendering thread: through the cache if there is one, else straight
+// from the scene.
+class AlbedoSampler {
+ public:
+  AlbedoSampler(const Scene& scene, const AlbedoCache* cache) : scene_(scene) {
+    if (cache != nullptr) reader_ = std::make_unique<AlbedoCache::Reader>(*cache);
+  }
+  double operator()(double x_m, double y_m, double footprint_m) {
+    return reader_ ? reader_->albedo(x_m, y_m, footprint_m) : scene_.albedo(x_m, y_m, footprint_m);
+  }
+
+ private:
+  const Scene& scene_;
+  std::unique_ptr<AlbedoCache::Reader> reader_;
+};
+
+}  // namespace hvio::sim

@@ -1,0 +1,90 @@
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/albedo_cache.h"
+#include "sim/scene.h"
+
+namespace hvio::sim {
+namespace {
+
+constexpr double kFilter = AlbedoCache::kTexelFilter;
+
+std::unique_ptr<Scene> helipad() { return Scene::create(SceneType::kHelipad, {256}, 3); }
+
+double texelM(int level) { return std::ldexp(AlbedoCache::kLevel0TexelM, level); }
+
+// At a texel centre and a footprint of exactly one texel of level L the lookup is that texel:
+// the scene's albedo there. Centres on both sides of tile edges and of the origin (negative
+// indices) check the tile arithmetic.
+TEST(AlbedoCache, TexelCentresHoldTheScenesAlbedo) {
+  const auto scene = helipad();
+  const AlbedoCache cache(*scene, 64 << 20);
+  AlbedoCache::Reader reader(cache);
+  const int n = AlbedoCache::kTileTexels;
+  for (const int level : {0, 3, 9, 15}) {
+    const double texel = texelM(level);
+    for (const int i : {-n - 1, -n, -1, 0, 1, n - 1, n, 5 * n + 7}) {
+      for (const int j : {-2 * n, -1, 0, n - 1, n}) {
+        const double x = (i + 0.5) * texel, y = (j + 0.5) * texel;
+        // float texels: relative 1e-7 of an albedo below 1.
+        EXPECT_NEAR(reader.albedo(x, y, texel), scene->albedo(x, y, kFilter * texel), 1e-6)
+            << "level " << level << " texel " << i << ", " << j;
+      }
+    }
+  }
+}
+
+// Between texel centres a lookup interpolates bilinearly, also across tile edges, and
+// between levels linearly in log2 of the footprint.
+TEST(AlbedoCache, InterpolatesWithinAndBetweenLevels) {
+  const auto scene = helipad();
+  const AlbedoCache cache(*scene, 64 << 20);
+  AlbedoCache::Reader reader(cache);
+  const int level = 5;
+  const double texel = texelM(level);
+  auto at = [&](int i, int j) {
+    return scene->albedo((i + 0.5) * texel, (j + 0.5) * texel, kFilter * texel);
+  };
+  const int edge = AlbedoCache::kTileTexels - 1;  // the last texel of tile 0, beside tile 1
+  for (const double a : {0.0, 0.25, 0.9}) {
+    for (const double b : {0.1, 0.5}) {
+      const double expected = (1 - a) * (1 - b) * at(edge, edge) +
+                              a * (1 - b) * at(edge + 1, edge) + (1 - a) * b * at(edge, edge + 1) +
+                              a * b * at(edge + 1, edge + 1);
+      EXPECT_NEAR(reader.albedo((edge + 0.5 + a) * texel, (edge + 0.5 + b) * texel, texel),
+                  expected, 1e-6);
+    }
+  }
+  const double x = 3.3, y = -1.7;
+  const double fine = reader.albedo(x, y, texel), coarse = reader.albedo(x, y, 2.0 * texel);
+  EXPECT_NEAR(reader.albedo(x, y, std::sqrt(2.0) * texel), 0.5 * (fine + coarse), 1e-6);
+  // Footprints beyond the ends of the pyramid use its end levels.
+  EXPECT_NEAR(reader.albedo(x, y, 1e-9), reader.albedo(x, y, AlbedoCache::kLevel0TexelM), 1e-7);
+}
+
+// A cache much smaller than the ground looked up evicts tiles, stays within its size and
+// returns the same values as one that keeps everything.
+TEST(AlbedoCache, EvictionKeepsTheSizeAndTheValues) {
+  const auto scene = helipad();
+  const AlbedoCache small(*scene, 1 << 20), large(*scene, 256 << 20);
+  AlbedoCache::Reader a(small), b(large);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> position(-30.0, 30.0), log2_footprint(-12.0, -2.0);
+  size_t most = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const double x = position(rng), y = position(rng);
+    const double footprint = std::exp2(log2_footprint(rng));
+    ASSERT_EQ(a.albedo(x, y, footprint), b.albedo(x, y, footprint)) << k;
+    most = std::max(most, small.tileCount());
+  }
+  // 1 MiB holds 62 tiles of 65 x 65 floats.
+  EXPECT_LE(most, 62u);
+  EXPECT_GT(large.tileCount(), 300u);
+}
+
+}  // namespace
+}  // namespace hvio::sim
