@@ -9,11 +9,6 @@ namespace {
 
 constexpr int kStride = AlbedoCache::kStride;
 constexpr size_t kTileBytes = sizeof(float) * kStride * kStride;
-// log2(kLevel0TexelM).
-constexpr double kLog2Level0TexelM = -12.0;
-
-double texelM(int level) { return std::ldexp(AlbedoCache::kLevel0TexelM, level); }
-
 // log2 of a positive normal number from its exponent bits and the series of
 // log2((1 + t) / (1 - t)) for its mantissa m = (1 + t) / (1 - t) in [1, 2): within 2e-6 of
 // std::log2 at a fraction of its cost (rendering takes one per sample), and the level blend
@@ -35,7 +30,7 @@ double fastLog2(double x) {
 }
 
 uint64_t tileKey(int level, int64_t tile_x, int64_t tile_y) {
-  // 29 bits per tile index cover +-2^28 tiles: +-65 km at level 0.
+  // 29 bits per tile index cover +-2^28 tiles, +-4194 km at level 0: far beyond any scenario.
   constexpr uint64_t kMask = (1ull << 29) - 1;
   return (static_cast<uint64_t>(level) << 58) | ((static_cast<uint64_t>(tile_x) & kMask) << 29) |
          (static_cast<uint64_t>(tile_y) & kMask);
@@ -53,6 +48,11 @@ size_t AlbedoCache::tileCount() const {
   return tiles_.size();
 }
 
+size_t AlbedoCache::evictedTiles() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return evicted_;
+}
+
 std::shared_ptr<const std::vector<float>> AlbedoCache::tile(int level, int64_t tile_x,
                                                             int64_t tile_y) const {
   const uint64_t key = tileKey(level, tile_x, tile_y);
@@ -68,10 +68,13 @@ std::shared_ptr<const std::vector<float>> AlbedoCache::tile(int level, int64_t t
   // other; two threads missing the same tile compute the same values.
   auto texels = std::make_shared<const std::vector<float>>(computeTile(level, tile_x, tile_y));
   const std::lock_guard<std::mutex> lock(mutex_);
-  if (tiles_.size() >= max_tiles_) evictOldestHalf();
-  Tile& entry = tiles_.try_emplace(key, Tile{texels, 0}).first->second;
-  entry.last_used = ++clock_;
-  return entry.texels;
+  auto it = tiles_.find(key);  // another thread may have added it meanwhile
+  if (it == tiles_.end()) {
+    if (tiles_.size() >= max_tiles_) evictOldestHalf();
+    it = tiles_.emplace(key, Tile{texels, 0}).first;
+  }
+  it->second.last_used = ++clock_;
+  return it->second.texels;
 }
 
 std::vector<float> AlbedoCache::computeTile(int level, int64_t tile_x, int64_t tile_y) const {
@@ -97,12 +100,17 @@ void AlbedoCache::evictOldestHalf() const {
   const uint64_t oldest_kept = *median;
   // Readers hold their current tiles by shared pointer, so erasing one they use is safe.
   for (auto it = tiles_.begin(); it != tiles_.end();) {
-    it = it->second.last_used < oldest_kept ? tiles_.erase(it) : std::next(it);
+    if (it->second.last_used < oldest_kept) {
+      it = tiles_.erase(it);
+      ++evicted_;
+    } else {
+      ++it;
+    }
   }
 }
 
 double AlbedoCache::Reader::albedo(double x_m, double y_m, double footprint_m) {
-  const double lod = fastLog2(std::max(footprint_m, 1e-12)) - kLog2Level0TexelM;
+  const double lod = fastLog2(std::max(footprint_m, 1e-12)) - kLevel0Log2TexelM;
   if (lod <= 0.0) return bilinear(0, x_m, y_m);
   if (lod >= kLevels - 1) return bilinear(kLevels - 1, x_m, y_m);
   const int l0 = static_cast<int>(lod);

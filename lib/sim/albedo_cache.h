@@ -3,13 +3,14 @@
 // markings. The ground seen by one frame is seen again by the other camera and by the next
 // frames (hover, slow flight), so each tile is computed once and reused many times.
 //
-// Level L has texels of kLevel0TexelM * 2^L with centres at (i + 1/2) texels; a texel holds
+// Level L has texels of 2^(kLevel0Log2TexelM + L) m with centres at (i + 1/2) texels; a texel holds
 // Scene::albedo at its centre over a footprint of kTexelFilter texels. A lookup blends the two
 // levels whose texels bracket the footprint (trilinear mip-mapping), as MipTexture does for
 // one texture layer. Tiles are pure functions of (level, tile index): the images do not depend
 // on the order of lookups, the thread count or the eviction.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -28,16 +29,16 @@ class AlbedoCache {
   static constexpr int kTileTexels = 1 << kTileShift;  // tile side
   static constexpr int kStride = kTileTexels + 1;      // a row and a column for bilinear
   static constexpr int kLevels = 24;                   // 2^-12 m to 2^11 m texels
-  static constexpr double kLevel0TexelM = 1.0 / 4096.0;
-  // Half a texel: the bilinear reconstruction between texels widens the filter again. On the
-  // lawn take-off (sensor noise off) the images keep 78-95 % of the detail (mean |Laplacian|)
-  // of per-sample albedo, against 65-73 % with a filter of one texel. Twice as many texels per
-  // footprint kept 83-89 % but made the lookups as slow as per-sample albedo (four times the
-  // memory traffic).
+  static constexpr int kLevel0Log2TexelM = -12;
+  // Half a texel: the bilinear reconstruction between texels widens the filter again, to about
+  // 1.5 times the per-sample filter (standard deviations 0.43 texel against 0.29 footprint);
+  // a full texel would blur more, two texels per footprint would store four times the data.
   static constexpr double kTexelFilter = 0.5;
 
-  // max_bytes bounds the memory of the tiles (but never below two tiles per level). Too small
-  // a cache only recomputes tiles: it draws the same images.
+  static double texelM(int level) { return std::ldexp(1.0, kLevel0Log2TexelM + level); }
+
+  // max_bytes bounds the tiles the cache holds (at least two per level); each Reader may keep
+  // one more per level alive. Too small a cache only recomputes tiles: it draws the same images.
   AlbedoCache(const Scene& scene, size_t max_bytes);
 
   // One rendering thread's view: remembers the tile each level used last, so neighbouring
@@ -61,18 +62,16 @@ class AlbedoCache {
       const int64_t iu = detail::floorToInt(u), iv = detail::floorToInt(v);
       const float au = static_cast<float>(u - static_cast<double>(iu));
       const float av = static_cast<float>(v - static_cast<double>(iv));
-      // Arithmetic shifts: floor division by the tile size, also for negative indices.
+      // Floor division by the tile size, also for negative indices (arithmetic shift).
       const int64_t tile_x = iu >> kTileShift, tile_y = iv >> kTileShift;
       Current& current = current_[level];
       if (!current.texels || current.tile_x != tile_x || current.tile_y != tile_y) {
         current = {tile_x, tile_y, cache_.tile(level, tile_x, tile_y)};
       }
-      const float* r0 = current.texels->data() + (iv - (tile_y << kTileShift)) * kStride +
-                        (iu - (tile_x << kTileShift));
+      const float* r0 =
+          current.texels->data() + (iv & (kTileTexels - 1)) * kStride + (iu & (kTileTexels - 1));
       const float* r1 = r0 + kStride;
-      const float top = r0[0] + au * (r0[1] - r0[0]);
-      const float bottom = r1[0] + au * (r1[1] - r1[0]);
-      return top + av * (bottom - top);
+      return detail::bilerp(r0[0], r0[1], r1[0], r1[1], au, av);
     }
 
     const AlbedoCache& cache_;
@@ -80,6 +79,7 @@ class AlbedoCache {
   };
 
   size_t tileCount() const;
+  size_t evictedTiles() const;
 
  private:
   struct Tile {
@@ -96,7 +96,8 @@ class AlbedoCache {
   size_t max_tiles_;
   mutable std::mutex mutex_;
   mutable std::unordered_map<uint64_t, Tile> tiles_;
-  mutable uint64_t clock_ = 0;
+  mutable uint64_t clock_ = 0;  // counts fetches: a tile's last_used is its latest fetch
+  mutable size_t evicted_ = 0;
 };
 
 // Albedo lookups of one rendering thread: through the cache if there is one, else straight

@@ -235,7 +235,7 @@ SimParams loadSimParams(const ConfigSection& root) {
   loadVibration(trajectory.child("vibration"), &p.vibration);
   loadRig(root.child("camera"), &p.rig);
   loadRender(root.child("render"), 1.0 / p.rig.rate_hz, &p.render);
-  getNonNegative(root.child("render"), "albedo_cache_mb", &p.albedo_cache_mb);
+  getRange(root.child("render"), "albedo_cache_mb", 0.0, 1e6, &p.albedo_cache_mb);
   loadIllumination(root.child("illumination"), &p.illumination);
   loadImu(root.child("imu"), &p.imu);
   loadRtk(root.child("rtk"), &p.rtk);

@@ -19,6 +19,14 @@ inline int64_t floorToInt(double x) {
   return x < static_cast<double>(i) ? i - 1 : i;
 }
 
+// Bilinear interpolation between the texels v00 (at the origin), v10 (next in x), v01 (next in
+// y) and v11 at fractions (ax, ay).
+inline float bilerp(float v00, float v10, float v01, float v11, float ax, float ay) {
+  const float top = v00 + ax * (v10 - v00);
+  const float bottom = v01 + ax * (v11 - v01);
+  return top + ay * (bottom - top);
+}
+
 }  // namespace detail
 
 // Periodic noise of a square power-of-two size with a radial power-law spectrum band-limited
@@ -76,9 +84,7 @@ inline float MipTexture::bilinear(int level, double u, double v) const {
   const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
   const float* r0 = img[y0];
   const float* r1 = img[y1];
-  const float top = r0[x0] + ax * (r0[x1] - r0[x0]);
-  const float bottom = r1[x0] + ax * (r1[x1] - r1[x0]);
-  return top + ay * (bottom - top);
+  return detail::bilerp(r0[x0], r0[x1], r1[x0], r1[x1], ax, ay);
 }
 
 inline Vec2 MipTexture::texelCoordinates(double x_m, double y_m) const {

@@ -31,8 +31,8 @@ inline std::vector<ReferenceFrame> referenceFrames() {
           {"hover_lawn", "vertical_takeoff", "lawn", 15.0}};
 }
 
-// cached: albedo through an AlbedoCache (as hvio simulate does by default) instead of the
-// scene's per-sample albedo the references were drawn with.
+// cached: albedo through an AlbedoCache (the fast mode, render.albedo_cache_mb > 0) instead of
+// the scene's per-sample albedo the references were drawn with.
 inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached = false) {
   const sim::SimParams params = loadScenario(
       "configs/sim/" + frame.scenario + ".yaml",

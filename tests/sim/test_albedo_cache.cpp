@@ -15,8 +15,6 @@ constexpr double kFilter = AlbedoCache::kTexelFilter;
 
 std::unique_ptr<Scene> helipad() { return Scene::create(SceneType::kHelipad, {256}, 3); }
 
-double texelM(int level) { return std::ldexp(AlbedoCache::kLevel0TexelM, level); }
-
 // At a texel centre and a footprint of exactly one texel of level L the lookup is that texel:
 // the scene's albedo there. Centres on both sides of tile edges and of the origin (negative
 // indices) check the tile arithmetic.
@@ -25,13 +23,14 @@ TEST(AlbedoCache, TexelCentresHoldTheScenesAlbedo) {
   const AlbedoCache cache(*scene, 64 << 20);
   AlbedoCache::Reader reader(cache);
   const int n = AlbedoCache::kTileTexels;
-  for (const int level : {0, 3, 9, 15}) {
-    const double texel = texelM(level);
+  for (const int level : {0, 3, 9, 15, AlbedoCache::kLevels - 1}) {
+    const double texel_m = AlbedoCache::texelM(level);
     for (const int i : {-n - 1, -n, -1, 0, 1, n - 1, n, 5 * n + 7}) {
       for (const int j : {-2 * n, -1, 0, n - 1, n}) {
-        const double x = (i + 0.5) * texel, y = (j + 0.5) * texel;
+        const double x_m = (i + 0.5) * texel_m, y_m = (j + 0.5) * texel_m;
         // float texels: relative 1e-7 of an albedo below 1.
-        EXPECT_NEAR(reader.albedo(x, y, texel), scene->albedo(x, y, kFilter * texel), 1e-6)
+        EXPECT_NEAR(reader.albedo(x_m, y_m, texel_m), scene->albedo(x_m, y_m, kFilter * texel_m),
+                    1e-6)
             << "level " << level << " texel " << i << ", " << j;
       }
     }
@@ -39,15 +38,16 @@ TEST(AlbedoCache, TexelCentresHoldTheScenesAlbedo) {
 }
 
 // Between texel centres a lookup interpolates bilinearly, also across tile edges, and
-// between levels linearly in log2 of the footprint.
+// between levels linearly in log2 of the footprint; footprints beyond the pyramid's ends use
+// its end levels.
 TEST(AlbedoCache, InterpolatesWithinAndBetweenLevels) {
   const auto scene = helipad();
   const AlbedoCache cache(*scene, 64 << 20);
   AlbedoCache::Reader reader(cache);
   const int level = 5;
-  const double texel = texelM(level);
+  const double texel_m = AlbedoCache::texelM(level);
   auto at = [&](int i, int j) {
-    return scene->albedo((i + 0.5) * texel, (j + 0.5) * texel, kFilter * texel);
+    return scene->albedo((i + 0.5) * texel_m, (j + 0.5) * texel_m, kFilter * texel_m);
   };
   const int edge = AlbedoCache::kTileTexels - 1;  // the last texel of tile 0, beside tile 1
   for (const double a : {0.0, 0.25, 0.9}) {
@@ -55,15 +55,17 @@ TEST(AlbedoCache, InterpolatesWithinAndBetweenLevels) {
       const double expected = (1 - a) * (1 - b) * at(edge, edge) +
                               a * (1 - b) * at(edge + 1, edge) + (1 - a) * b * at(edge, edge + 1) +
                               a * b * at(edge + 1, edge + 1);
-      EXPECT_NEAR(reader.albedo((edge + 0.5 + a) * texel, (edge + 0.5 + b) * texel, texel),
+      EXPECT_NEAR(reader.albedo((edge + 0.5 + a) * texel_m, (edge + 0.5 + b) * texel_m, texel_m),
                   expected, 1e-6);
     }
   }
-  const double x = 3.3, y = -1.7;
-  const double fine = reader.albedo(x, y, texel), coarse = reader.albedo(x, y, 2.0 * texel);
-  EXPECT_NEAR(reader.albedo(x, y, std::sqrt(2.0) * texel), 0.5 * (fine + coarse), 1e-6);
-  // Footprints beyond the ends of the pyramid use its end levels.
-  EXPECT_NEAR(reader.albedo(x, y, 1e-9), reader.albedo(x, y, AlbedoCache::kLevel0TexelM), 1e-7);
+  const double x_m = 3.3, y_m = -1.7;
+  const double fine = reader.albedo(x_m, y_m, texel_m);
+  const double coarse = reader.albedo(x_m, y_m, 2.0 * texel_m);
+  EXPECT_NEAR(reader.albedo(x_m, y_m, std::sqrt(2.0) * texel_m), 0.5 * (fine + coarse), 1e-6);
+  EXPECT_NEAR(reader.albedo(x_m, y_m, 1e-9), reader.albedo(x_m, y_m, AlbedoCache::texelM(0)), 1e-7);
+  const double top_m = AlbedoCache::texelM(AlbedoCache::kLevels - 1);
+  EXPECT_NEAR(reader.albedo(x_m, y_m, 1e6), reader.albedo(x_m, y_m, top_m), 1e-7);
 }
 
 // A cache much smaller than the ground looked up evicts tiles, stays within its size and
@@ -73,16 +75,18 @@ TEST(AlbedoCache, EvictionKeepsTheSizeAndTheValues) {
   const AlbedoCache small(*scene, 1 << 20), large(*scene, 256 << 20);
   AlbedoCache::Reader a(small), b(large);
   std::mt19937 rng(4);
-  std::uniform_real_distribution<double> position(-30.0, 30.0), log2_footprint(-12.0, -2.0);
+  std::uniform_real_distribution<double> position_m(-30.0, 30.0), log2_footprint_m(-12.0, -2.0);
   size_t most = 0;
   for (int k = 0; k < 1500; ++k) {
-    const double x = position(rng), y = position(rng);
-    const double footprint = std::exp2(log2_footprint(rng));
-    ASSERT_EQ(a.albedo(x, y, footprint), b.albedo(x, y, footprint)) << k;
+    const double x_m = position_m(rng), y_m = position_m(rng);
+    const double footprint_m = std::exp2(log2_footprint_m(rng));
+    ASSERT_EQ(a.albedo(x_m, y_m, footprint_m), b.albedo(x_m, y_m, footprint_m)) << k;
     most = std::max(most, small.tileCount());
   }
   // 1 MiB holds 62 tiles of 65 x 65 floats.
   EXPECT_LE(most, 62u);
+  EXPECT_GT(small.evictedTiles(), 0u);
+  EXPECT_EQ(large.evictedTiles(), 0u);
   EXPECT_GT(large.tileCount(), 300u);
 }
 

@@ -77,6 +77,7 @@ TEST(SimParams, InvalidValuesNameTheirKey) {
            {"render.max_blur_samples=0", "render.max_blur_samples"},
            {"render.threads=0", "render.threads"},
            {"render.albedo_cache_mb=-1", "render.albedo_cache_mb"},
+           {"render.albedo_cache_mb=1e9", "render.albedo_cache_mb"},
            {"scene_texture.size=1000", "scene_texture.size"},
            {"trajectory.waypoints=[0, 0, 0, 1]", "trajectory.waypoints"},
            {"trajectory.waypoints=[0, 0, 0, 1, 0, 0, 0, 0, 2, 0]", "trajectory.waypoints"},

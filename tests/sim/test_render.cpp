@@ -156,7 +156,7 @@ TEST(Renderer, GroundTargetCornerLandsOnItsProjection) {
     Vec2 uv;
     ASSERT_TRUE(model.project(T_w_c.inverse() * p_w, &uv));
     ASSERT_TRUE(model.isInImage(uv, 20.0));
-    // Per-sample albedo and through the cache (hvio simulate's default).
+    // Per-sample albedo and through the cache (the fast mode).
     const AlbedoCache cache(*setup.scene, 64 << 20);
     for (const AlbedoCache* albedo_cache : {static_cast<const AlbedoCache*>(nullptr), &cache}) {
       const cv::Mat1b image =
@@ -248,23 +248,26 @@ double meanAbsLaplacian(const cv::Mat1b& image) {
   return cv::mean(cv::abs(laplacian))[0];
 }
 
-// The albedo cache draws what the per-sample albedo draws, up to the filtering: the same
-// brightness, the same content and nearly as much detail. Measured on the reference frames:
-// mean within 0.18 gray levels; mean |difference| 0.07-0.29 standard deviations of the image
-// (largest at rest on the lawn, where the texels of the finest level are half the grain);
-// mean |Laplacian| 83-102 % of the per-sample albedo's.
+// The albedo cache draws what the per-sample albedo draws, up to the filtering. Measured on the
+// reference frames: mean within 0.18 gray levels; mean |difference| 0.07-0.29 standard
+// deviations of the image (largest at rest on the lawn, where the finest texels are half the
+// grain); mean |Laplacian| 83-102 % of the per-sample albedo's.
 TEST(Renderer, AlbedoCacheDrawsTheSameGround) {
   for (const test::ReferenceFrame& frame : test::referenceFrames()) {
     const cv::Mat1b exact = test::renderReferenceFrame(frame);
     const cv::Mat1b cached = test::renderReferenceFrame(frame, true);
     cv::Scalar mean, stddev;
     cv::meanStdDev(exact, mean, stddev);
+    // The brightness: both average the same albedo; half a gray level is where a bias would
+    // start to show in the 8-bit images.
     EXPECT_NEAR(cv::mean(cached)[0], mean[0], 0.5) << frame.name;
-    // Two unrelated images of these statistics would differ by 2 / sqrt(pi) = 1.13 standard
-    // deviations on average: a third of that still means the same ground.
+    // The content: two unrelated images of these statistics differ by 2 / sqrt(pi) = 1.13
+    // standard deviations on average; under a third of that is the same ground.
     cv::Mat difference;
     cv::absdiff(exact, cached, difference);
     EXPECT_LT(cv::mean(difference)[0], 0.35 * stddev[0]) << frame.name;
+    // The detail: with a filter of one texel the cache kept 65-73 % of it on the lawn take-off
+    // (too blurred); more than per-sample albedo's would be aliasing.
     const double detail = meanAbsLaplacian(cached) / meanAbsLaplacian(exact);
     EXPECT_GT(detail, 0.75) << frame.name;
     EXPECT_LT(detail, 1.1) << frame.name;
@@ -310,9 +313,9 @@ TEST(Simulate, ThreadCountDoesNotChangeTheOutput) {
   EXPECT_TRUE(readTree(dir / "one") == readTree(dir / "three"));
 }
 
-// The albedo cache's tiles are computed by whichever thread needs them first and evicted when
-// the cache is full (1 MB holds 59 tiles, fewer than one 640x400 frame needs); neither may change
-// a pixel.
+// The albedo cache's tiles are computed by whichever thread needs them first, and evicted when
+// the cache is full (1 MB holds 59 tiles; the unit test shows that eviction happens and keeps
+// the values); neither may change a pixel.
 TEST(Simulate, AlbedoCacheOutputDoesNotDependOnThreadsOrEviction) {
   test::TempDir dir;
   const std::vector<std::string> full_size = {"camera.width=640", "camera.height=400",
@@ -323,7 +326,8 @@ TEST(Simulate, AlbedoCacheOutputDoesNotDependOnThreadsOrEviction) {
     return readTree(dir / name);
   };
   const auto cached = run("cached", {"render.albedo_cache_mb=256"});
-  EXPECT_TRUE(cached == run("small", {"render.albedo_cache_mb=1", "render.threads=3"}));
+  EXPECT_TRUE(cached == run("threads", {"render.albedo_cache_mb=256", "render.threads=3"}));
+  EXPECT_TRUE(cached == run("small", {"render.albedo_cache_mb=1"}));
   EXPECT_FALSE(cached == run("exact", {}));
 }
 
