@@ -11,7 +11,7 @@ estimator:
     method: pnp
     start_height_m: 0.0
   # Failure detection: the simulated MAV's limits hold for EuRoC too (the MAV flies below
-  # 2.5 m/s, the cameras run at 20 Hz as the simulated ones, so lost_frames is 0.5 s).
+  # 2.5 m/s).
   failure:
     enabled: true                # false: never check, never reset
     min_tracked_features: 10     # a frame whose solve has fewer features with a depth is lost
@@ -19,4 +19,4 @@ estimator:
     max_gyro_bias_radps: 1.0     # gyroscope bias norm limit (VINS-Fusion)
     max_position_jump_m: 5.0     # position change between consecutive frames (VINS-Fusion)
     max_speed_mps: 15.0          # speed limit
-    lost_frames: 10              # consecutive lost frames before a reset
+    lost_frames: 0               # lost frames before a reset; 0: never for that alone

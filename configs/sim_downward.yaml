@@ -64,4 +64,4 @@ estimator:
     max_gyro_bias_radps: 1.0     # gyroscope bias norm limit (VINS-Fusion)
     max_position_jump_m: 5.0     # position change between consecutive frames (VINS-Fusion)
     max_speed_mps: 15.0          # speed no micro air vehicle reaches
-    lost_frames: 10              # consecutive lost frames before a reset (0.5 s at 20 Hz)
+    lost_frames: 0               # lost frames before a reset; 0: never for that alone (README)

@@ -25,7 +25,7 @@ FailureParams loadFailureParams(const ConfigSection& section) {
   section.require("max_gyro_bias_radps", p.max_gyro_bias_radps > 0.0, "must be > 0");
   section.require("max_position_jump_m", p.max_position_jump_m > 0.0, "must be > 0");
   section.require("max_speed_mps", p.max_speed_mps > 0.0, "must be > 0");
-  section.require("lost_frames", p.lost_frames >= 1, "must be >= 1");
+  section.require("lost_frames", p.lost_frames >= 0, "must be >= 0");
   return p;
 }
 
@@ -68,7 +68,9 @@ std::vector<FailureReason> FailureDetector::check(const NavState& previous, cons
     }
     if (current.v_w_b.norm() > params_.max_speed_mps) reasons.push_back(FailureReason::kSpeed);
   }
-  if (lost_count_ >= params_.lost_frames) reasons.push_back(FailureReason::kLostFeatures);
+  if (params_.lost_frames > 0 && lost_count_ >= params_.lost_frames) {
+    reasons.push_back(FailureReason::kLostFeatures);
+  }
   return reasons;
 }
 

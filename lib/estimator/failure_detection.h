@@ -28,10 +28,14 @@ struct FailureParams {
   // Speed no micro air vehicle reaches (the simulated flights stay below 2 m/s, EuRoC below
   // 2.5 m/s).
   double max_speed_mps = 15.0;
-  // Consecutive lost frames before a reset: 0.5 s at 20 Hz. A short occlusion is bridged by the
-  // back end's IMU factors (IMU-only drift over 0.5 s is millimetres, test_propagation), a
-  // lasting one would leave the back end dead-reckoning without end.
-  int lost_frames = 10;
+  // Consecutive lost frames before a reset; 0: losing the features never resets by itself.
+  // Without features the back end propagates on its IMU factors, which is the dead reckoning a
+  // reset would do, and it resumes as soon as stereo features return, while a reset must wait
+  // for a new window of keyframes, which a hover never gives. Measured on the oblique asphalt
+  // take-off (README, Robustness) with black images for 1.5, 3 and 5 s: ATE 0.093 / 0.111 /
+  // 0.303 m riding it out (baseline config) against 0.140 / 0.366 / 5.9 m with a reset after 10
+  // lost frames (no re-initialization in the hover after 5 s).
+  int lost_frames = 0;
 };
 
 // Reads estimator.failure.*; throws InputError on values out of range.

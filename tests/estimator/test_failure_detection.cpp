@@ -141,6 +141,14 @@ TEST(FailureDetector, LostFeaturesNeedConsecutiveFrames) {
   EXPECT_EQ(detector.check(s0, s1, few), Reasons());
 }
 
+// lost_frames = 0 (the default): however long the features stay lost, that alone is no failure.
+TEST(FailureDetector, LostFeaturesAloneNeverFailByDefault) {
+  FailureDetector detector{FailureParams()};
+  backend::SolveStats none = healthySolve();
+  none.features = 0;
+  for (int k = 0; k < 1000; ++k) ASSERT_EQ(detector.check(hover(), next(hover()), none), Reasons());
+}
+
 TEST(FailureDetector, ReasonNamesAreDistinct) {
   std::set<std::string> names;
   for (FailureReason r : kFailureReasons) names.insert(failureReasonName(r));
@@ -171,7 +179,7 @@ TEST(FailureParams, LoadsEveryKey) {
 TEST(FailureParams, BadValuesNameTheKey) {
   for (const char* key :
        {"min_tracked_features: -1", "max_accel_bias_mps2: 0", "max_gyro_bias_radps: -1",
-        "max_position_jump_m: 0", "max_speed_mps: 0", "lost_frames: 0", "enabled: maybe"}) {
+        "max_position_jump_m: 0", "max_speed_mps: 0", "lost_frames: -1", "enabled: maybe"}) {
     const InputError e =
         test::expectInputError([&] { load(std::string("failure: {") + key + "}"); });
     EXPECT_EQ(e.field(), "failure." + std::string(key).substr(0, std::string(key).find(':')))

@@ -1,9 +1,11 @@
 // Failure detection and recovery of the whole estimator on a simulated oblique take-off over
 // asphalt (12 s, texture 256: 3 s at rest, then a straight climb at ~1.4 m/s to the end). A copy
-// of the dataset has black stereo images from 7.5 s to 9 s: the back end loses its features, the
-// pipeline must reset, dead-reckon through the rest of the blackout, re-initialize once the
-// images return and end in VIO with a bounded error. The untouched dataset must never trigger a
-// reset. (The helipad gives too few stereo matches at the blackout's height to re-initialize.)
+// of the dataset has black stereo images from 7.5 s to 9 s: the back end loses its features.
+// With a reset on lost features (estimator.failure.lost_frames = 10; the default 0 rides the
+// loss out on the IMU factors) the pipeline must reset, dead-reckon through the rest of the
+// blackout, re-initialize once the images return and end in VIO with a bounded error. The
+// untouched dataset must never trigger a reset. (The helipad gives too few stereo matches at the
+// blackout's height to re-initialize.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -121,6 +123,10 @@ class PipelineRecovery : public ::testing::Test {
 
   static std::string normal() { return *tmp_ / "normal"; }
   static std::string blackout() { return *tmp_ / "blackout"; }
+  // The blackout run of `config` with a reset after 10 lost frames (0.5 s).
+  static const Outcome& resetOnLoss(const std::string& config) {
+    return outcome(blackout(), config, {"estimator.failure.lost_frames=10"});
+  }
 
   static const Outcome& outcome(const std::string& dataset, const std::string& config,
                                 const std::vector<std::string>& overrides = {}) {
@@ -175,7 +181,7 @@ TEST_F(PipelineRecovery, BlackImagesResetAndReinitialize) {
   ASSERT_EQ(blacked_, 60);
   for (const char* config : kConfigs) {
     SCOPED_TRACE(config);
-    const YAML::Node run = outcome(blackout(), config).run_json;
+    const YAML::Node run = resetOnLoss(config).run_json;
     ASSERT_EQ(run["counts"]["resets"].as<size_t>(), 1u);
     const YAML::Node reset = run["resets"][0];
     ASSERT_EQ(reset["reasons"].size(), 1u);
@@ -216,7 +222,7 @@ TEST_F(PipelineRecovery, BlackImagesResetAndReinitialize) {
 TEST_F(PipelineRecovery, EvalUsesTheFirstInitialization) {
   for (const char* config : kConfigs) {
     SCOPED_TRACE(config);
-    const Outcome& out = outcome(blackout(), config);
+    const Outcome& out = resetOnLoss(config);
     const YAML::Node init = out.run_json["init"];
     ASSERT_TRUE(out.metrics.initialized.value_or(false));
     ASSERT_TRUE(out.metrics.init_time_s.has_value());
@@ -251,7 +257,7 @@ TEST_F(PipelineRecovery, EvalUsesTheFirstInitialization) {
 TEST_F(PipelineRecovery, ErrorAfterReinitializationIsBounded) {
   for (const char* config : kConfigs) {
     SCOPED_TRACE(config);
-    const Outcome& out = outcome(blackout(), config);
+    const Outcome& out = resetOnLoss(config);
     const Outcome& normal_run = outcome(normal(), config);
     ASSERT_EQ(out.run_json["resets"].size(), 1u);
     const YAML::Node reset = out.run_json["resets"][0];
@@ -280,8 +286,15 @@ TEST_F(PipelineRecovery, ErrorAfterReinitializationIsBounded) {
   }
 }
 
-// estimator.failure.enabled=false: the same blackout never resets (the back end dead-reckons
-// with its IMU factors until the features return).
+// The defaults (lost_frames 0) and estimator.failure.enabled=false: the same blackout never
+// resets (the back end dead-reckons with its IMU factors until the features return).
+TEST_F(PipelineRecovery, DefaultRidesTheBlackoutOut) {
+  const YAML::Node run = outcome(blackout(), "configs/paper.yaml").run_json;
+  EXPECT_EQ(run["counts"]["resets"].as<size_t>(), 0u);
+  EXPECT_EQ(run["counts"]["failures"]["lost_features"].as<int>(), 0);
+  EXPECT_EQ(run["phases"].size(), 3u);
+}
+
 TEST_F(PipelineRecovery, DisabledDetectionNeverResets) {
   const YAML::Node run =
       outcome(blackout(), "configs/paper.yaml", {"estimator.failure.enabled=false"}).run_json;
