@@ -31,10 +31,10 @@ struct FailureParams {
   // Consecutive lost frames before a reset; 0: losing the features never resets by itself.
   // Without features the back end propagates on its IMU factors, which is the dead reckoning a
   // reset would do, and it resumes as soon as stereo features return, while a reset must wait
-  // for a new window of keyframes, which a hover never gives. Measured on the oblique asphalt
-  // take-off (README, Robustness) with black images for 1.5, 3 and 5 s: ATE 0.093 / 0.111 /
-  // 0.303 m riding it out (baseline config) against 0.140 / 0.366 / 5.9 m with a reset after 10
-  // lost frames (no re-initialization in the hover after 5 s).
+  // for a new window and re-initialize from a dead-reckoned pose. Measured on the oblique
+  // asphalt take-off (lib/estimator/README.md) with black images for 1.5, 3 and 5 s: ATE 0.093
+  // / 0.111 / 0.303 m riding it out (baseline config) against 0.140 / 0.363 / 0.906 m with a
+  // reset after 10 lost frames.
   int lost_frames = 0;
 };
 

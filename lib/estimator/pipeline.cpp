@@ -141,11 +141,24 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
   }
   if (stage_ == Stage::kInitializing) {
     // The first window frame of the first initialization has the features by climbedToStart();
-    // after a failure the window waits for them too (the images may still be useless).
-    const bool add = init_window_.empty() ? static_cast<int>(frame.features.features.size()) >=
-                                                params_.init.min_features
-                                          : frame.features.stats.keyframe;
-    if (add) addToInitWindow(frame.features, record_.trajectory.back());
+    // after a failure the window waits for them too (the images may still be useless). A
+    // re-initialization also takes a frame after kReinitMaxSkippedFrames frames without a
+    // keyframe: a hovering rig makes no parallax, so its window would never fill and it would
+    // dead-reckon to the end, while the stereo PnP initializer needs no parallax (VINS-Fusion
+    // fills its window with every frame). The first initialization starts in the climb, where
+    // keyframes come every few frames.
+    constexpr int kReinitMaxSkippedFrames = 3;
+    const bool add =
+        init_window_.empty()
+            ? static_cast<int>(frame.features.features.size()) >= params_.init.min_features
+            : frame.features.stats.keyframe ||
+                  (recovering_ && frames_since_window_frame_ >= kReinitMaxSkippedFrames);
+    if (add) {
+      addToInitWindow(frame.features, record_.trajectory.back());
+      frames_since_window_frame_ = 0;
+    } else {
+      ++frames_since_window_frame_;
+    }
     if (static_cast<int>(init_window_.size()) == params_.backend.window_size) tryInitialize();
   }
   imu_buffer_.dropBefore(init_window_.empty() ? t_ns : init_window_.front().t_ns);

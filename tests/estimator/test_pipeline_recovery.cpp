@@ -16,6 +16,8 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -94,30 +96,59 @@ double tiltRmse(const std::vector<ErrorRow>& rows, int64_t t_start_ns, int64_t t
 
 int64_t ns(const YAML::Node& node) { return node.as<int64_t>(); }
 
+// Simulates `scenario` into normal_dir and copies it to blackout_dir with both cameras black
+// over [black_start_s, black_end_s); returns the first time stamp and the images blacked.
+std::pair<int64_t, int> simulateWithBlackout(const std::string& scenario,
+                                             const std::vector<std::string>& overrides,
+                                             const std::string& normal_dir,
+                                             const std::string& blackout_dir, double black_start_s,
+                                             double black_end_s) {
+  const Config cfg = Config::fromFile(scenario, overrides);
+  const sim::SimParams params = sim::loadSimParams(cfg.root());
+  cfg.checkAllKeysUsed();
+  sim::simulate(params, normal_dir);
+  fs::copy(normal_dir, blackout_dir, fs::copy_options::recursive);
+  const int64_t t0_ns =
+      readStateCsv(normal_dir + "/mav0/state_groundtruth_estimate0/data.csv").states.at(0).t_ns;
+  int blacked = 0;
+  for (const char* cam : {"cam0", "cam1"}) {
+    for (const fs::directory_entry& e :
+         fs::directory_iterator(blackout_dir + "/mav0/" + cam + "/data")) {
+      const double t_s = nsToSeconds(std::stoll(e.path().stem().string()) - t0_ns);
+      if (t_s < black_start_s || t_s >= black_end_s) continue;
+      const cv::Mat image = cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE);
+      EXPECT_FALSE(image.empty()) << e.path();
+      EXPECT_TRUE(cv::imwrite(e.path().string(), cv::Mat::zeros(image.size(), CV_8UC1)));
+      ++blacked;
+    }
+  }
+  return {t0_ns, blacked};
+}
+
+// Runs the estimator and evaluates the run (posyaw on the first init window).
+Outcome runAndEvaluate(const std::string& dataset, const std::string& config,
+                       const std::vector<std::string>& overrides, const std::string& run_dir) {
+  runEstimator({dataset, config, overrides, run_dir});
+  eval::EvalOptions options;
+  options.dataset_dir = dataset;
+  options.run_dir = run_dir;
+  options.plots = false;
+  const eval::EvalResult result = eval::evaluateRun(options);
+  Outcome out{YAML::LoadFile(run_dir + "/run.json"), result.metrics, readErrors(result.errors_csv),
+              readStateCsv(run_dir + "/trajectory.csv").states};
+  std::printf("%-60s resets %zu  ATE %.3f m\n", (dataset + " " + config).c_str(),
+              out.run_json["counts"]["resets"].as<size_t>(), out.metrics.long_term.ate_m.norm);
+  return out;
+}
+
 class PipelineRecovery : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = std::make_unique<test::TempDir>();
-    const Config cfg =
-        Config::fromFile("configs/sim/oblique_takeoff.yaml",
-                         {"duration_s=12", "seed=7", "scene=asphalt", "scene_texture.size=256"});
-    const sim::SimParams params = sim::loadSimParams(cfg.root());
-    cfg.checkAllKeysUsed();
-    sim::simulate(params, normal());
-    fs::copy(normal(), blackout(), fs::copy_options::recursive);
-    t0_ns_ =
-        readStateCsv(normal() + "/mav0/state_groundtruth_estimate0/data.csv").states.at(0).t_ns;
-    for (const char* cam : {"cam0", "cam1"}) {
-      for (const fs::directory_entry& e :
-           fs::directory_iterator(blackout() + "/mav0/" + cam + "/data")) {
-        const double t_s = nsToSeconds(std::stoll(e.path().stem().string()) - t0_ns_);
-        if (t_s < kBlackStartS || t_s >= kBlackEndS) continue;
-        const cv::Mat image = cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE);
-        ASSERT_FALSE(image.empty()) << e.path();
-        ASSERT_TRUE(cv::imwrite(e.path().string(), cv::Mat::zeros(image.size(), CV_8UC1)));
-        ++blacked_;
-      }
-    }
+    std::tie(t0_ns_, blacked_) =
+        simulateWithBlackout("configs/sim/oblique_takeoff.yaml",
+                             {"duration_s=12", "seed=7", "scene=asphalt", "scene_texture.size=256"},
+                             normal(), blackout(), kBlackStartS, kBlackEndS);
   }
   static void TearDownTestSuite() { tmp_.reset(); }
 
@@ -135,17 +166,8 @@ class PipelineRecovery : public ::testing::Test {
     auto found = outcomes_.find(key);
     if (found != outcomes_.end()) return found->second;
     const std::string run_dir = *tmp_ / ("run" + std::to_string(outcomes_.size()));
-    runEstimator({dataset, config, overrides, run_dir});
-    eval::EvalOptions options;
-    options.dataset_dir = dataset;
-    options.run_dir = run_dir;
-    options.plots = false;
-    const eval::EvalResult result = eval::evaluateRun(options);
-    Outcome out{YAML::LoadFile(run_dir + "/run.json"), result.metrics,
-                readErrors(result.errors_csv), readStateCsv(run_dir + "/trajectory.csv").states};
-    std::printf("%-60s resets %zu  ATE %.3f m\n", key.c_str(),
-                out.run_json["counts"]["resets"].as<size_t>(), out.metrics.long_term.ate_m.norm);
-    return outcomes_.emplace(key, std::move(out)).first->second;
+    return outcomes_.emplace(key, runAndEvaluate(dataset, config, overrides, run_dir))
+        .first->second;
   }
 
   static int64_t at(double t_s) { return t0_ns_ + secondsToNs(t_s); }
@@ -341,6 +363,41 @@ TEST_F(PipelineRecovery, RepeatedFailuresKeepTheRecordConsistent) {
   for (size_t k = 1; k < out.trajectory.size(); ++k) {
     EXPECT_LT((out.trajectory[k].p_w_b - out.trajectory[k - 1].p_w_b).norm(), 0.2) << k;
   }
+}
+
+// A reset in a hover: the vertical take-off (hover at 6 m from 9 s) with both cameras black from
+// 10 to 11 s and a reset after 10 lost frames. The rig makes no parallax, so no keyframes; the
+// re-initialization must still fill its window (every 4th frame) and the PnP initializer needs
+// no parallax. Before that rule the window never filled and the run dead-reckoned to its end.
+// Bound: the error over the last second, after the re-initialization, within 0.15 m of the run
+// without the blackout (as ErrorAfterReinitializationIsBounded); dead reckoning from 10.5 s to
+// the end would drift by more (~0.3 m in 5 s, test_imu_sim).
+TEST(PipelineHoverRecovery, ReinitializesWhileHovering) {
+  const test::TempDir tmp;
+  const auto [t0_ns, blacked] =
+      simulateWithBlackout("configs/sim/vertical_takeoff.yaml",
+                           {"duration_s=14", "seed=7", "scene=asphalt", "scene_texture.size=256"},
+                           tmp / "normal", tmp / "blackout", 10.0, 11.0);
+  EXPECT_EQ(blacked, 40);
+  const std::vector<std::string> reset_on_loss = {"estimator.failure.lost_frames=10"};
+  const Outcome normal_run =
+      runAndEvaluate(tmp / "normal", "configs/baseline.yaml", reset_on_loss, tmp / "run_normal");
+  const Outcome out =
+      runAndEvaluate(tmp / "blackout", "configs/baseline.yaml", reset_on_loss, tmp / "run_black");
+  EXPECT_EQ(normal_run.run_json["counts"]["resets"].as<size_t>(), 0u);
+  ASSERT_EQ(out.run_json["resets"].size(), 1u);
+  const YAML::Node reinit = out.run_json["resets"][0]["init"];
+  ASSERT_TRUE(reinit["success"].as<bool>()) << reinit["last_failure"];
+  const int64_t t_reinit_ns = ns(reinit["t_ns"]);
+  const int64_t t_end_ns = out.trajectory.back().t_ns + 1;
+  ASSERT_LT(t_reinit_ns, t_end_ns - secondsToNs(1.0));
+  const YAML::Node phases = out.run_json["phases"];
+  EXPECT_EQ(phases[phases.size() - 1]["name"].as<std::string>(), "vio");
+  const double last_s = rmse(out.errors, t_end_ns - secondsToNs(1.0), t_end_ns);
+  const double normal_last_s = rmse(normal_run.errors, t_end_ns - secondsToNs(1.0), t_end_ns);
+  std::printf("re-initialized at %.2f s; error over the last second %.3f m (normal run %.3f m)\n",
+              nsToSeconds(t_reinit_ns - t0_ns), last_s, normal_last_s);
+  EXPECT_LT(last_s, normal_last_s + 0.15);
 }
 
 }  // namespace
