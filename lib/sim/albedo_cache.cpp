@@ -7,8 +7,7 @@
 namespace hvio::sim {
 namespace {
 
-constexpr int kStride = AlbedoCache::kStride;
-constexpr size_t kTileBytes = sizeof(float) * kStride * kStride;
+constexpr size_t kTileBytes = sizeof(float) * AlbedoCache::kStride * AlbedoCache::kStride;
 // log2 of a positive normal number from its exponent bits and the series of
 // log2((1 + t) / (1 - t)) for its mantissa m = (1 + t) / (1 - t) in [1, 2): within 2e-6 of
 // std::log2 at a fraction of its cost (rendering takes one per sample), and the level blend
