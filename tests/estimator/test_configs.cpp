@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "estimator/estimator_params.h"
+#include "mutate.h"
 #include "test_utils.h"
 
 namespace hvio::estimator {
@@ -64,6 +65,22 @@ TEST(EstimatorConfigs, OverridesAndBadValues) {
   const InputError unknown =
       test::expectInputError([&] { load("paper.yaml", {"estimator.init.windw=3"}); });
   EXPECT_EQ(unknown.field(), "estimator.init.windw");
+}
+
+// A damaged config (tests/mutate.h) loads or is rejected with an InputError naming a file: a
+// YAML syntax error, a wrong type, a bad enum value, a value out of range or an unknown key.
+TEST(EstimatorConfigs, DamagedConfigLoadsOrIsRejected) {
+  const test::TempDir tmp;
+  const std::string path = tmp / "sim_downward.yaml";
+  test::writeText(path, test::readText("configs/sim_downward.yaml"));
+  const test::MutationOutcome outcome = test::mutateAndConsume(path, 7, 300, [&] {
+    const Config config = Config::fromFile(path);
+    loadEstimatorParams(config);
+    config.checkAllKeysUsed();
+  });
+  // Most edits land in comments (half the file): those load.
+  EXPECT_GT(outcome.rejected, 0);
+  EXPECT_GT(outcome.read, 0);
 }
 
 }  // namespace

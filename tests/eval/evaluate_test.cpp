@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "eval/fixture.h"
+#include "mutate.h"
 #include "test_utils.h"
 
 namespace hvio::eval {
@@ -548,6 +549,18 @@ TEST(EvaluateBadInput, MissingFilesAndFolders) {
   files.reference_file.clear();
   expectInputError(files, "--reference", "");
   expectInputError(EvalOptions{}, "--dataset", "");
+}
+
+// Damaged inputs of hvio eval (tests/mutate.h): each evaluates or is rejected with an
+// InputError naming a file.
+TEST(EvaluateBadInput, DamagedInputsEvaluateOrAreRejected) {
+  const std::string dir = fixtureDir();
+  uint64_t seed = 20;
+  for (const char* file : {"/run/run.json", "/run/trajectory.csv", "/dataset/mav0/rtk0/data.csv"}) {
+    const hvio::test::MutationOutcome outcome = hvio::test::mutateAndConsume(
+        dir + file, seed++, 100, [&] { evaluateRun(datasetOptions(dir)); });
+    EXPECT_GT(outcome.rejected, 0) << file;
+  }
 }
 
 TEST(EvaluateBadInput, BadRunJson) {

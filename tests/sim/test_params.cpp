@@ -6,6 +6,7 @@
 #include "io/asl_files.h"
 #include "io/data_source.h"
 #include "io/sensor_yaml.h"
+#include "mutate.h"
 #include "sim/simulate.h"
 #include "sim_fixture.h"
 #include "test_utils.h"
@@ -189,6 +190,17 @@ TEST(Simulate, RefusesToReplaceSomethingThatIsNotADataset) {
   const SimParams params = test::loadScenario("configs/sim/vertical_takeoff.yaml", overrides);
   test::expectInputError([&] { simulate(params, dir / "file"); });
   EXPECT_EQ(test::readText(dir / "file"), "not a dataset");
+}
+
+// A damaged scenario (tests/mutate.h) loads or is rejected with an InputError naming a file.
+TEST(SimParams, DamagedScenarioLoadsOrIsRejected) {
+  const test::TempDir tmp;
+  const std::string path = tmp / "long_flight.yaml";
+  test::writeText(path, test::readText("configs/sim/long_flight.yaml"));
+  const test::MutationOutcome outcome =
+      test::mutateAndConsume(path, 8, 300, [&] { test::loadScenario(path, {}); });
+  EXPECT_GT(outcome.rejected, 0);
+  EXPECT_GT(outcome.read, 0);
 }
 
 }  // namespace
