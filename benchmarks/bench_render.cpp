@@ -2,6 +2,7 @@
 // PNG encoding of one image at the writer's settings. frames_per_s counts stereo pairs.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -84,6 +85,34 @@ void renderLawnHover5mCached(benchmark::State& state) {
   renderPair(state, SceneType::kLawn, 5.0, 0.0, true);
 }
 
+// The lawn's ray march alone (about half of a lawn frame): every pixel ray of cam0 hovering
+// at 6 m, where the 60 s vertical take-off spends most of its time.
+void lawnIntersectHover6m(benchmark::State& state) {
+  const Setup setup(SceneType::kLawn);
+  const hvio::CameraModel& model = setup.calib.cam0.model;
+  std::vector<Vec3> d_c;
+  for (int v = 0; v < model.height(); ++v) {
+    for (int u = 0; u < model.width(); ++u) {
+      d_c.push_back(model.unproject(hvio::Vec2(u, v)).normalized());
+    }
+  }
+  const double pixel_angle = 2.0 * std::atan(0.5 * model.width() / model.fu()) / model.width();
+  int frame = 0;
+  for (auto _ : state) {
+    const SE3 T_w_c =
+        SE3(hvio::Quat::Identity(), Vec3(0.05 * frame++, 0.0, 6.0)) * setup.calib.cam0.T_b_c;
+    double sum_t = 0.0;
+    for (const Vec3& d : d_c) {
+      double t = 0.0;
+      setup.scene->intersect(T_w_c.translation(), T_w_c.quat() * d, pixel_angle, &t);
+      sum_t += t;
+    }
+    benchmark::DoNotOptimize(sum_t);
+  }
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(frame) * d_c.size(), benchmark::Counter::kIsRate);
+}
+
 void pngEncode(benchmark::State& state) {
   const Setup setup(SceneType::kHelipad);
   const Illumination illumination(setup.params.illumination, 1);
@@ -107,6 +136,7 @@ BENCHMARK(renderHelipadHover5mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderAsphaltFlight10mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderLawnRestCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderLawnHover5mCached)->Unit(benchmark::kMillisecond);
+BENCHMARK(lawnIntersectHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(pngEncode)->Unit(benchmark::kMillisecond);
 
 }  // namespace
