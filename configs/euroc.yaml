@@ -20,3 +20,4 @@ estimator:
     max_position_jump_m: 5.0     # position change between consecutive frames (VINS-Fusion)
     max_speed_mps: 15.0          # speed limit
     lost_frames: 0               # lost frames before a reset; 0: never for that alone
+    reinit_method: pnp           # initializer after a reset: pnp|homography|same (init.method)

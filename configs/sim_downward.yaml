@@ -65,3 +65,5 @@ estimator:
     max_position_jump_m: 5.0     # position change between consecutive frames (VINS-Fusion)
     max_speed_mps: 15.0          # speed no micro air vehicle reaches
     lost_frames: 0               # lost frames before a reset; 0: never for that alone (README)
+    reinit_method: pnp           # initializer after a reset: pnp|homography|same (init.method);
+                                 # pnp: the homography needs translation, a hover has none (README)

@@ -20,6 +20,11 @@ FailureParams loadFailureParams(const ConfigSection& section) {
   section.get("max_position_jump_m", &p.max_position_jump_m);
   section.get("max_speed_mps", &p.max_speed_mps);
   section.get("lost_frames", &p.lost_frames);
+  section.getEnum<std::optional<init::InitMethod>>("reinit_method",
+                                                   {{"pnp", init::InitMethod::kPnp},
+                                                    {"homography", init::InitMethod::kHomography},
+                                                    {"same", std::nullopt}},
+                                                   &p.reinit_method);
   section.require("min_tracked_features", p.min_tracked_features >= 0, "must be >= 0");
   section.require("max_accel_bias_mps2", p.max_accel_bias_mps2 > 0.0, "must be > 0");
   section.require("max_gyro_bias_radps", p.max_gyro_bias_radps > 0.0, "must be > 0");

@@ -4,10 +4,12 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "backend/sliding_window.h"
 #include "core/measurements.h"
+#include "init/init_params.h"
 #include "io/config.h"
 
 namespace hvio::estimator {
@@ -36,6 +38,15 @@ struct FailureParams {
   // / 0.111 / 0.303 m riding it out (baseline config) against 0.140 / 0.363 / 0.906 m with a
   // reset after 10 lost frames.
   int lost_frames = 0;
+  // The initializer of a re-initialization after a reset ("pnp", "homography"; nullopt:
+  // "same", init.method). The homography initialization is a take-off method: it needs
+  // translation over the ground plane, so after a reset in a hover it never re-initializes.
+  // Stereo PnP needs no parallax (VINS-Fusion re-initializes with it). Measured on the oblique
+  // asphalt take-off black for 5 s from 7.5 s with lost_frames 10, which is decelerating into
+  // its hover when the images return (lib/estimator/README.md): the paper config re-initializing
+  // with its homography failed all 43 attempts and dead-reckoned to the end, ATE 8.873 m; with
+  // PnP it re-initializes on its first window, ATE 1.263 m (baseline 0.906 m).
+  std::optional<init::InitMethod> reinit_method = init::InitMethod::kPnp;
 };
 
 // Reads estimator.failure.*; throws InputError on values out of range.

@@ -19,10 +19,18 @@ imu::ImuBias biasOf(const NavState& state) {
   return {state.bias_gyro_radps, state.bias_accel_mps2};
 }
 
+// estimator.init with the method of a re-initialization (failure.reinit_method).
+init::InitParams reinitParams(const EstimatorParams& params) {
+  init::InitParams p = params.init;
+  p.method = params.failure.reinit_method.value_or(params.init.method);
+  return p;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(const EstimatorParams& params, const Calibration& calibration)
     : params_(params),
+      reinit_params_(reinitParams(params)),
       calibration_(calibration),
       g_w_(0, 0, -params.imu.gravity_mps2),
       imu_only_(params.imu),
@@ -202,7 +210,7 @@ void Pipeline::recoverFromFailure(int64_t t_ns, const std::vector<FailureReason>
     reset.reasons.push_back(failureReasonName(r));
     names += (names.empty() ? "" : ", ") + reset.reasons.back();
   }
-  reset.reinit.method = record_.init.method;
+  reset.reinit.method = init::initMethodName(reinit_params_.method);
   spdlog::warn(
       "VIO failure at {:.2f} s ({}): back end reset, dead reckoning from {:.2f} s, "
       "re-initializing",
@@ -220,7 +228,8 @@ void Pipeline::tryInitialize() {
   init::InitResult result;
   {
     ScopedStageTimer timer(&record_.timing_ms, "init");
-    result = init::initialize(params_.init, init_window_, calibration_, g_w_);
+    result = init::initialize(recovering_ ? reinit_params_ : params_.init, init_window_,
+                              calibration_, g_w_);
   }
   InitRecord& init = record_.resets.empty() ? record_.init : record_.resets.back().reinit;
   ++init.attempts;

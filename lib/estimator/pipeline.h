@@ -7,8 +7,9 @@
 //      initializer's; on failure the oldest keyframe is dropped and the next one retried;
 //   3. then the sliding-window back end (paper III.F) gives the state of every later frame;
 //   4. if a back-end step fails (failure_detection.h), the back end is dropped and the pipeline
-//      returns to 2., the frames' states dead-reckoned with the IMU from the last good state, and
-//      the window starts at the first frame with init.min_features features.
+//      returns to 2., the frames' states dead-reckoned with the IMU from the last good state, the
+//      window starting at the first frame with init.min_features features and initialized with
+//      failure.reinit_method (default PnP: the homography cannot re-initialize in a hover).
 // A frame is processed once the IMU has reached its time, so that its IMU-only state and the
 // pre-integration up to it exist.
 #pragma once
@@ -27,6 +28,7 @@
 #include "estimator/run_record.h"
 #include "frontend/feature_tracker.h"
 #include "imu/imu_buffer.h"
+#include "init/init_params.h"
 #include "init/window_frame.h"
 #include "io/data_source.h"
 
@@ -73,6 +75,8 @@ class Pipeline {
   void startPhase(const char* name, int64_t t_ns);
 
   EstimatorParams params_;
+  // params_.init with failure.reinit_method: the initializer's settings after a reset.
+  init::InitParams reinit_params_;
   Calibration calibration_;
   Vec3 g_w_;
   std::unique_ptr<frontend::FeatureTracker> tracker_;  // made on the first untracked frame

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -166,7 +167,8 @@ FailureParams load(const std::string& yaml) {
 TEST(FailureParams, LoadsEveryKey) {
   const FailureParams p = load(
       "failure: {enabled: false, min_tracked_features: 7, max_accel_bias_mps2: 1.5, "
-      "max_gyro_bias_radps: 0.5, max_position_jump_m: 2.0, max_speed_mps: 9.0, lost_frames: 4}");
+      "max_gyro_bias_radps: 0.5, max_position_jump_m: 2.0, max_speed_mps: 9.0, lost_frames: 4, "
+      "reinit_method: homography}");
   EXPECT_FALSE(p.enabled);
   EXPECT_EQ(p.min_tracked_features, 7);
   EXPECT_EQ(p.max_accel_bias_mps2, 1.5);
@@ -174,12 +176,21 @@ TEST(FailureParams, LoadsEveryKey) {
   EXPECT_EQ(p.max_position_jump_m, 2.0);
   EXPECT_EQ(p.max_speed_mps, 9.0);
   EXPECT_EQ(p.lost_frames, 4);
+  EXPECT_EQ(p.reinit_method, init::InitMethod::kHomography);
+}
+
+TEST(FailureParams, ReinitMethodDefaultsToPnp) {
+  EXPECT_EQ(load("failure: {}").reinit_method, init::InitMethod::kPnp);
+  EXPECT_EQ(load("failure: {reinit_method: pnp}").reinit_method, init::InitMethod::kPnp);
+  // "same": no method of its own, the pipeline takes init.method.
+  EXPECT_EQ(load("failure: {reinit_method: same}").reinit_method, std::nullopt);
 }
 
 TEST(FailureParams, BadValuesNameTheKey) {
   for (const char* key :
        {"min_tracked_features: -1", "max_accel_bias_mps2: 0", "max_gyro_bias_radps: -1",
-        "max_position_jump_m: 0", "max_speed_mps: 0", "lost_frames: -1", "enabled: maybe"}) {
+        "max_position_jump_m: 0", "max_speed_mps: 0", "lost_frames: -1", "enabled: maybe",
+        "reinit_method: vins", "reinit_method: 3"}) {
     const InputError e =
         test::expectInputError([&] { load(std::string("failure: {") + key + "}"); });
     EXPECT_EQ(e.field(), "failure." + std::string(key).substr(0, std::string(key).find(':')))

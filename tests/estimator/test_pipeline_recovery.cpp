@@ -233,11 +233,29 @@ TEST_F(PipelineRecovery, BlackImagesResetAndReinitialize) {
     EXPECT_EQ(ns(init["t_ns"]), ns(phases[2]["t_start_ns"]));
     const YAML::Node reinit = reset["init"];
     ASSERT_TRUE(reinit["success"].as<bool>()) << reinit["last_failure"];
-    EXPECT_EQ(reinit["method"].as<std::string>(), init["method"].as<std::string>());
+    // failure.reinit_method defaults to pnp, whatever init.method is.
+    EXPECT_EQ(reinit["method"].as<std::string>(), "pnp");
     EXPECT_GE(ns(reinit["window_t_start_ns"]), at(kBlackEndS));
     EXPECT_EQ(ns(reinit["t_ns"]), ns(phases[4]["t_start_ns"]));
     EXPECT_EQ(ns(reinit["window_t_end_ns"]), ns(reinit["t_ns"]));
   }
+}
+
+// failure.reinit_method=same: the paper config re-initializes with its own homography. The
+// climb goes on after the blackout (~1.4 m/s), so the homography has its translation.
+TEST_F(PipelineRecovery, ReinitMethodSameUsesTheInitMethod) {
+  const YAML::Node run =
+      outcome(blackout(), "configs/paper.yaml",
+              {"estimator.failure.lost_frames=10", "estimator.failure.reinit_method=same"})
+          .run_json;
+  EXPECT_EQ(run["init"]["method"].as<std::string>(), "homography");
+  ASSERT_EQ(run["resets"].size(), 1u);
+  const YAML::Node reinit = run["resets"][0]["init"];
+  EXPECT_EQ(reinit["method"].as<std::string>(), "homography");
+  ASSERT_TRUE(reinit["success"].as<bool>()) << reinit["last_failure"];
+  EXPECT_GE(ns(reinit["window_t_start_ns"]), at(kBlackEndS));
+  const YAML::Node phases = run["phases"];
+  EXPECT_EQ(phases[phases.size() - 1]["name"].as<std::string>(), "vio");
 }
 
 // hvio eval scores the init window of the first initialization, not the re-initialization.
@@ -260,9 +278,10 @@ TEST_F(PipelineRecovery, EvalUsesTheFirstInitialization) {
   }
 }
 
-// The measured errors (seed 7; RMS of the position error, eval aligned on the first init window):
+// The measured errors (seed 7; RMS of the position error, eval aligned on the first init window;
+// both configs re-initialize with PnP, failure.reinit_method's default):
 //   config    after re-init (9.9-12 s)   normal run, same span   blackout (7.5-9.9 s) / normal
-//   paper     0.263 m                    0.200 m                 0.192 / 0.131 m
+//   paper     0.263 m                    0.200 m                 0.191 / 0.131 m
 //   baseline  0.103 m                    0.073 m                 0.081 / 0.049 m
 // The re-initialized window is anchored at the dead-reckoned pose of its first frame (1.5 s of
 // IMU-only propagation from the last good state, whose velocity error of a few cm/s grows into
@@ -272,7 +291,7 @@ TEST_F(PipelineRecovery, EvalUsesTheFirstInitialization) {
 // does not work, or one anchored far from the last good state, fails it.
 // Continuity: the reset frame is dead-reckoned from the frame before it, so its step equals the
 // previous step up to the acceleration change over 50 ms (mm at ~1.4 m/s): 1 cm allows noise.
-// Attitude (roll, pitch) from the reset to the end, measured 1.44 deg (paper; normal run 2.19)
+// Attitude (roll, pitch) from the reset to the end, measured 1.43 deg (paper; normal run 2.19)
 // and 0.47 deg (baseline; 0.54): dead reckoning keeps the last good state's tilt (gyro drift
 // over 1.5 s is hundredths of a degree), the re-initialization's own rotation error is 0.6-2.9
 // deg (lib/init/README.md): bound the normal run's + 1 deg.
@@ -369,6 +388,8 @@ TEST_F(PipelineRecovery, RepeatedFailuresKeepTheRecordConsistent) {
 // 10 to 11 s and a reset after 10 lost frames. The rig makes no parallax, so no keyframes; the
 // re-initialization must still fill its window (every 4th frame) and the PnP initializer needs
 // no parallax. Before that rule the window never filled and the run dead-reckoned to its end.
+// The paper config too: its re-initialization is PnP by default (failure.reinit_method), its
+// homography would need a translation the hover does not make.
 // Bound: the error over the last second, after the re-initialization, within 0.15 m of the run
 // without the blackout (as ErrorAfterReinitializationIsBounded); dead reckoning from 10.5 s to
 // the end would drift by more (~0.3 m in 5 s, test_imu_sim).
@@ -380,24 +401,44 @@ TEST(PipelineHoverRecovery, ReinitializesWhileHovering) {
                            tmp / "normal", tmp / "blackout", 10.0, 11.0);
   EXPECT_EQ(blacked, 40);
   const std::vector<std::string> reset_on_loss = {"estimator.failure.lost_frames=10"};
-  const Outcome normal_run =
-      runAndEvaluate(tmp / "normal", "configs/baseline.yaml", reset_on_loss, tmp / "run_normal");
-  const Outcome out =
-      runAndEvaluate(tmp / "blackout", "configs/baseline.yaml", reset_on_loss, tmp / "run_black");
-  EXPECT_EQ(normal_run.run_json["counts"]["resets"].as<size_t>(), 0u);
-  ASSERT_EQ(out.run_json["resets"].size(), 1u);
-  const YAML::Node reinit = out.run_json["resets"][0]["init"];
-  ASSERT_TRUE(reinit["success"].as<bool>()) << reinit["last_failure"];
-  const int64_t t_reinit_ns = ns(reinit["t_ns"]);
-  const int64_t t_end_ns = out.trajectory.back().t_ns + 1;
-  ASSERT_LT(t_reinit_ns, t_end_ns - secondsToNs(1.0));
-  const YAML::Node phases = out.run_json["phases"];
-  EXPECT_EQ(phases[phases.size() - 1]["name"].as<std::string>(), "vio");
-  const double last_s = rmse(out.errors, t_end_ns - secondsToNs(1.0), t_end_ns);
-  const double normal_last_s = rmse(normal_run.errors, t_end_ns - secondsToNs(1.0), t_end_ns);
-  std::printf("re-initialized at %.2f s; error over the last second %.3f m (normal run %.3f m)\n",
-              nsToSeconds(t_reinit_ns - t0_ns), last_s, normal_last_s);
-  EXPECT_LT(last_s, normal_last_s + 0.15);
+  for (const char* config : kConfigs) {
+    SCOPED_TRACE(config);
+    const std::string name = fs::path(config).stem();
+    const Outcome normal_run =
+        runAndEvaluate(tmp / "normal", config, reset_on_loss, tmp / ("normal_" + name));
+    const Outcome out =
+        runAndEvaluate(tmp / "blackout", config, reset_on_loss, tmp / ("black_" + name));
+    EXPECT_EQ(normal_run.run_json["counts"]["resets"].as<size_t>(), 0u);
+    ASSERT_EQ(out.run_json["resets"].size(), 1u);
+    const YAML::Node reinit = out.run_json["resets"][0]["init"];
+    EXPECT_EQ(reinit["method"].as<std::string>(), "pnp");
+    ASSERT_TRUE(reinit["success"].as<bool>()) << reinit["last_failure"];
+    const int64_t t_reinit_ns = ns(reinit["t_ns"]);
+    const int64_t t_end_ns = out.trajectory.back().t_ns + 1;
+    ASSERT_LT(t_reinit_ns, t_end_ns - secondsToNs(1.0));
+    const YAML::Node phases = out.run_json["phases"];
+    EXPECT_EQ(phases[phases.size() - 1]["name"].as<std::string>(), "vio");
+    const double last_s = rmse(out.errors, t_end_ns - secondsToNs(1.0), t_end_ns);
+    const double normal_last_s = rmse(normal_run.errors, t_end_ns - secondsToNs(1.0), t_end_ns);
+    std::printf(
+        "%s: re-initialized at %.2f s; error over the last second %.3f m (normal run %.3f m)\n",
+        config, nsToSeconds(t_reinit_ns - t0_ns), last_s, normal_last_s);
+    EXPECT_LT(last_s, normal_last_s + 0.15);
+  }
+  // The limitation failure.reinit_method=pnp avoids: the paper config re-initializing with its
+  // homography fails every window in this hover (measured 7 attempts, "no homography
+  // decomposition has every inlier in front of both cameras") and dead-reckons to the end.
+  const Outcome same =
+      runAndEvaluate(tmp / "blackout", "configs/paper.yaml",
+                     {"estimator.failure.lost_frames=10", "estimator.failure.reinit_method=same"},
+                     tmp / "black_paper_same");
+  ASSERT_EQ(same.run_json["resets"].size(), 1u);
+  const YAML::Node reinit = same.run_json["resets"][0]["init"];
+  EXPECT_EQ(reinit["method"].as<std::string>(), "homography");
+  EXPECT_FALSE(reinit["success"].as<bool>());
+  EXPECT_GE(reinit["attempts"].as<int>(), 1);
+  const YAML::Node phases = same.run_json["phases"];
+  EXPECT_EQ(phases[phases.size() - 1]["name"].as<std::string>(), "initializing");
 }
 
 }  // namespace
