@@ -11,6 +11,7 @@
 #include "estimator/tiny_dataset.h"
 #include "io/asl_files.h"
 #include "io/csv.h"
+#include "mutate.h"
 #include "test_utils.h"
 
 namespace hvio::estimator {
@@ -203,6 +204,29 @@ int runCli(const std::string& args) {
   const std::string cmd = std::string(HVIO_BINARY) + " -q run " + args + " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Damaged datasets through the whole pipeline (tests/mutate.h): a run either completes with
+// its outputs or throws an InputError and writes nothing.
+TEST_F(RunTest, DamagedDatasetRunsOrIsRejectedWithoutOutput) {
+  const std::string out = tmp_ / "run";
+  uint64_t seed = 60;
+  for (const char* file : {"imu0/data.csv", "cam0/data.csv", "cam1/data.csv", "imu0/sensor.yaml"}) {
+    const test::MutationOutcome outcome =
+        test::mutateAndConsume(dataset() + "/mav0/" + file, seed++, 25, [&] {
+          fs::remove_all(out);
+          try {
+            runEstimator(options("run"));
+          } catch (const InputError&) {
+            EXPECT_FALSE(fs::exists(out));
+            EXPECT_FALSE(test::hasSiblingLeftovers(out));
+            throw;
+          }
+          EXPECT_TRUE(fs::exists(out + "/run.json"));
+          EXPECT_TRUE(fs::exists(out + "/trajectory.csv"));
+        });
+    EXPECT_GT(outcome.rejected, 0) << file;
+  }
 }
 
 TEST_F(RunTest, CommandLineExitCodes) {
