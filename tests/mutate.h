@@ -34,6 +34,7 @@ inline std::string mutate(std::string text, uint64_t seed) {
     return nl == std::string::npos ? text.size() : nl + 1;
   };
   const int edits = 1 + static_cast<int>(pick(4));
+  // Every edit picks pos in [0, size]: erase, insert and resize accept the end.
   for (int k = 0; k < edits; ++k) {
     const size_t pos = pick(text.size() + 1);
     switch (pick(8)) {
@@ -41,34 +42,34 @@ inline std::string mutate(std::string text, uint64_t seed) {
         if (pos < text.size()) text[pos] = static_cast<char>(text[pos] ^ (1 << pick(8)));
         break;
       case 1:  // delete a run of bytes
-        text.erase(std::min(pos, text.size()), 1 + pick(8));
+        text.erase(pos, 1 + pick(8));
         break;
       case 2:  // insert a significant character
-        text.insert(std::min(pos, text.size()), 1, kSignificant[pick(kSignificant.size())]);
+        text.insert(pos, 1, kSignificant[pick(kSignificant.size())]);
         break;
       case 3:  // overwrite with a significant character
         if (pos < text.size()) text[pos] = kSignificant[pick(kSignificant.size())];
         break;
       case 4: {  // duplicate a line
-        const size_t b = lineStart(std::min(pos, text.size()));
+        const size_t b = lineStart(pos);
         const std::string line = text.substr(b, lineEnd(b) - b);
         text.insert(b, line);
         break;
       }
       case 5: {  // drop a line
-        const size_t b = lineStart(std::min(pos, text.size()));
+        const size_t b = lineStart(pos);
         text.erase(b, lineEnd(b) - b);
         break;
       }
       case 6: {  // swap a line with the next one
-        const size_t b = lineStart(std::min(pos, text.size()));
+        const size_t b = lineStart(pos);
         const size_t m = lineEnd(b);
         const size_t e = lineEnd(m);
         text = text.substr(0, b) + text.substr(m, e - m) + text.substr(b, m - b) + text.substr(e);
         break;
       }
       default:  // truncate
-        text.resize(std::min(pos, text.size()));
+        text.resize(pos);
         break;
     }
   }
