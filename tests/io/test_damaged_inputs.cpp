@@ -13,8 +13,8 @@
 namespace hvio {
 namespace {
 
-// Per file: enough mutants that each of the 8 kinds of edit lands on the header, the first
-// and a middle row several times, in about a second per test.
+// Per file: 1-4 edits per mutant, so each of the 8 kinds of edit about 50 times, in about a
+// second per test.
 constexpr int kMutants = 150;
 
 class DamagedDataset : public ::testing::Test {
@@ -38,8 +38,8 @@ TEST_F(DamagedDataset, EveryFileReadsOrIsRejected) {
         "imu0/sensor.yaml", "rtk0/data.csv", "rtk0/sensor.yaml"}) {
     const test::MutationOutcome outcome =
         test::mutateAndConsume(data.file(file), seed++, kMutants, [&] { drain(); });
-    // Most corruptions of a strict format are errors: mutants that all read would not reach
-    // the error paths.
+    // A strict format rejects most corruptions (measured 64-87 % with 4000 mutants per file);
+    // at least a third, or the mutants would not be reaching the error paths.
     EXPECT_GT(outcome.rejected, outcome.read / 2) << file;
   }
   EXPECT_EQ(drain(), 0u);  // restored
@@ -56,15 +56,12 @@ TEST_F(DamagedDataset, DamagedImageIsSkipped) {
   EXPECT_GT(skipped, 0);
 }
 
-TEST_F(DamagedDataset, GroundTruthAndRtkFilesReadOrAreRejected) {
+// The ground truth is not part of the measurement stream: hvio eval reads it.
+TEST_F(DamagedDataset, GroundTruthReadsOrIsRejected) {
   const std::string gt = data.file("state_groundtruth_estimate0/data.csv");
-  const std::string rtk = data.file("rtk0/data.csv");
-  const test::MutationOutcome gt_outcome =
+  const test::MutationOutcome outcome =
       test::mutateAndConsume(gt, 50, kMutants, [&] { readStateCsv(gt); });
-  const test::MutationOutcome rtk_outcome =
-      test::mutateAndConsume(rtk, 51, kMutants, [&] { readRtkCsv(rtk); });
-  EXPECT_GT(gt_outcome.rejected, gt_outcome.read / 2);
-  EXPECT_GT(rtk_outcome.rejected, rtk_outcome.read / 2);
+  EXPECT_GT(outcome.rejected, outcome.read / 2);
 }
 
 }  // namespace
