@@ -84,7 +84,8 @@ struct MutationOutcome {
 // Mutants per file: HVIO_MUTANTS, else default_count.
 inline int mutantCount(int default_count) {
   const char* env = std::getenv("HVIO_MUTANTS");
-  return env != nullptr && std::atoi(env) > 0 ? std::atoi(env) : default_count;
+  const int count = env != nullptr ? std::atoi(env) : 0;
+  return count > 0 ? count : default_count;
 }
 
 // Runs consume() on mutantCount(default_count) corruptions of the file at path (restored
