@@ -86,8 +86,10 @@ void renderLawnHover5mCached(benchmark::State& state) {
 }
 
 // The lawn's ray march alone (about half of a lawn frame): every pixel ray of cam0 hovering
-// at 6 m, where the 60 s vertical take-off spends most of its time.
-void lawnIntersectHover6m(benchmark::State& state) {
+// at 6 m, where the 60 s vertical take-off spends most of its time. by_row: the rays of each
+// image row in one Scene::intersectAll, as the renderer casts them (four at a time with
+// AVX2); else one Scene::intersect per ray.
+void lawnIntersect(benchmark::State& state, bool by_row) {
   const Setup setup(SceneType::kLawn);
   const hvio::CameraModel& model = setup.calib.cam0.model;
   std::vector<Vec3> d_c;
@@ -96,22 +98,32 @@ void lawnIntersectHover6m(benchmark::State& state) {
       d_c.push_back(model.unproject(hvio::Vec2(u, v)).normalized());
     }
   }
-  const double pixel_angle = 2.0 * std::atan(0.5 * model.width() / model.fu()) / model.width();
+  const size_t w = static_cast<size_t>(model.width());
+  const std::vector<double> pixel_angle(
+      d_c.size(), 2.0 * std::atan(0.5 * model.width() / model.fu()) / model.width());
+  std::vector<Vec3> d_w(d_c.size());
+  std::vector<double> t(d_c.size());
   int frame = 0;
   for (auto _ : state) {
     const SE3 T_w_c =
         SE3(hvio::Quat::Identity(), Vec3(0.05 * frame++, 0.0, 6.0)) * setup.calib.cam0.T_b_c;
-    double sum_t = 0.0;
-    for (const Vec3& d : d_c) {
-      double t = 0.0;
-      setup.scene->intersect(T_w_c.translation(), T_w_c.quat() * d, pixel_angle, &t);
-      sum_t += t;
+    for (size_t i = 0; i < d_c.size(); ++i) d_w[i] = T_w_c.quat() * d_c[i];
+    for (size_t i = 0; i < d_c.size(); i += w) {
+      if (by_row) {
+        setup.scene->intersectAll(T_w_c.translation(), &d_w[i], &pixel_angle[i], w, &t[i]);
+      } else {
+        for (size_t k = i; k < i + w; ++k) {
+          setup.scene->intersect(T_w_c.translation(), d_w[k], pixel_angle[k], &t[k]);
+        }
+      }
     }
-    benchmark::DoNotOptimize(sum_t);
+    benchmark::DoNotOptimize(t.data());
   }
   state.counters["rays_per_s"] =
       benchmark::Counter(static_cast<double>(frame) * d_c.size(), benchmark::Counter::kIsRate);
 }
+void lawnIntersectHover6m(benchmark::State& state) { lawnIntersect(state, false); }
+void lawnIntersectRowsHover6m(benchmark::State& state) { lawnIntersect(state, true); }
 
 void pngEncode(benchmark::State& state) {
   const Setup setup(SceneType::kHelipad);
@@ -137,6 +149,7 @@ BENCHMARK(renderAsphaltFlight10mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderLawnRestCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderLawnHover5mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectHover6m)->Unit(benchmark::kMillisecond);
+BENCHMARK(lawnIntersectRowsHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(pngEncode)->Unit(benchmark::kMillisecond);
 
 }  // namespace

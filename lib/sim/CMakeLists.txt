@@ -1,5 +1,5 @@
 # hvio::sim (DESIGN §1): trajectories, IMU/RTK models, procedural scenes, ray-cast renderer.
 hvio_add_module(sim
-  SOURCES albedo_cache.cpp renderer.cpp scene.cpp sensor_models.cpp simulate.cpp texture.cpp trajectory.cpp
+  SOURCES albedo_cache.cpp heightfield.cpp renderer.cpp scene.cpp sensor_models.cpp simulate.cpp texture.cpp trajectory.cpp
   DEPENDS hvio::io opencv_imgproc ${GeographicLib_LIBRARIES})
 target_include_directories(hvio_sim SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})

@@ -119,6 +119,8 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
   // the same image.
   auto render_rows = [&](int v_begin, int v_end) {
     AlbedoSampler albedo(scene, albedo_cache);
+    std::vector<Vec3> d_w_mid(w);
+    std::vector<double> footprint_per_m(w), t_mid(w);
     for (int v = v_begin; v < v_end; ++v) {
       cv::RNG rng(noise_seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(v));
       cv::Mat1f normal(1, w);
@@ -133,27 +135,33 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
         const Vec3 hit = o_w[mid] + (std::max(o_w[mid].z(), 0.0) / -d_w.z()) * d_w;
         shadow[k] = static_cast<float>(illumination.shadow(hit.x(), hit.y(), t_s));
       }
+      // The middle pose casts the row's rays against the true geometry; the other sub-exposure
+      // poses meet a horizontal plane at the height of that hit (exact on the flat scenes, and
+      // on the lawn it keeps the depth of the point being smeared without marching every
+      // sample).
+      const size_t row_begin = static_cast<size_t>(v) * w;
+      for (int u = 0; u < w; ++u) {
+        d_w_mid[u] = R_w_c[mid] * bearing_c_[row_begin + u];
+        footprint_per_m[u] = pixel_angle_[row_begin + u];
+      }
+      scene.intersectAll(o_w[mid], d_w_mid.data(), footprint_per_m.data(), w, t_mid.data());
       uint8_t* row = image[v];
       for (int u = 0; u < w; ++u) {
-        const size_t i = static_cast<size_t>(v) * w + u;
+        const size_t i = row_begin + u;
         const Vec3& d_c = bearing_c_[i];
         const double pixel_angle = pixel_angle_[i];
-        // The middle pose casts the ray against the true geometry; the other sub-exposure poses
-        // meet a horizontal plane at the height of that hit (exact on the flat scenes, and on the
-        // lawn it keeps the depth of the point being smeared without marching every sample).
-        double t_mid = 0.0;
-        if (!scene.intersect(o_w[mid], R_w_c[mid] * d_c, pixel_angle, &t_mid)) {
+        if (t_mid[u] < 0.0) {
           row[u] = cv::saturate_cast<uint8_t>(dn_scale * vignette_[i] * kMissAlbedo);
           continue;
         }
-        const double z_hit = o_w[mid].z() + t_mid * (R_w_c[mid] * d_c).z();
+        const double z_hit = o_w[mid].z() + t_mid[u] * d_w_mid[u].z();
         const int k = u / kShadowStepPx;
         const double a = static_cast<double>(u - k * kShadowStepPx) / kShadowStepPx;
         const double irradiance = shadow[k] + a * (shadow[k + 1] - shadow[k]);
         double sum = 0.0;
         for (size_t s = 0; s < n; ++s) {
           const Vec3 d_w = R_w_c[s] * d_c;
-          const double t = s == mid ? t_mid : (o_w[s].z() - z_hit) / -d_w.z();
+          const double t = s == mid ? t_mid[u] : (o_w[s].z() - z_hit) / -d_w.z();
           // Defocus blur circle (thin lens, pixels) at this depth.
           const double depth = t * d_c.z();
           const double defocus_px = f_px * aperture_m * std::abs(1.0 / depth - inv_focus);

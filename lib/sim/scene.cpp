@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/heightfield.h"
+
 namespace hvio::sim {
 namespace {
 
@@ -142,61 +144,23 @@ class LawnScene : public Scene {
   LawnScene(const SceneParams& params, uint64_t seed)
       : layers_(params, seed, 2.0, 48.0),
         // Grass relief: 4 mm texels, clumps of 1.2-24 cm, heights clipped to [0, 0.2] m.
-        height_(shapeHeights(spectralNoise(params.texture_size, seed + 4, 3.0, 60.0, 0.7)), 0.004,
-                0.77, Vec2(0.11, 0.53)) {}
+        relief_(
+            MipTexture(shapeHeights(spectralNoise(params.texture_size, seed + 4, 3.0, 60.0, 0.7)),
+                       0.004, 0.77, Vec2(0.11, 0.53)),
+            kLawnMaxHeightM) {}
 
-  bool intersect(const Vec3& o, const Vec3& d, double footprint_per_m, double* t) const override {
-    if (d.z() > -1e-6 || o.z() <= 0.0) return false;
-    const double t_top = std::max(0.0, (o.z() - kLawnMaxHeightM) / -d.z());
-    const double t_bottom = o.z() / -d.z();
-    // Level of detail from the range at the top of the grass. The filtered heightfield is
-    // smooth on the scale of its level's texel; steps of two texels only miss grazing hits
-    // on detail finer than the pixel footprint.
-    const double fp = std::max(footprint_per_m * t_top, 1e-6);
-    const double lfp = std::log2(fp);
-    const double step_xy = 2.0 * std::max(fp, height_.texelSize());
-    const double horizontal = (t_bottom - t_top) * std::hypot(d.x(), d.y());
-    const int steps = std::clamp(static_cast<int>(std::ceil(horizontal / step_xy)), 1, 96);
-    const double dt = (t_bottom - t_top) / steps;
-    auto gap = [&](double tt) {
-      return o.z() + tt * d.z() -
-             height_.sampleCoarserLevel(o.x() + tt * d.x(), o.y() + tt * d.y(), lfp);
-    };
-    double t0 = t_top, g0 = gap(t0);
-    if (g0 <= 0.0) {
-      *t = t0;
-      return true;
-    }
-    for (int i = 1; i <= steps; ++i) {
-      const double t1 = t_top + i * dt;
-      const double g1 = gap(t1);
-      if (g1 <= 0.0) {
-        // Regula falsi inside the bracket [t0, t1].
-        double a = t0, ga = g0, b = t1, gb = g1;
-        for (int k = 0; k < 2; ++k) {
-          const double m = a + (b - a) * ga / (ga - gb);
-          const double gm = gap(m);
-          if (gm > 0.0) {
-            a = m;
-            ga = gm;
-          } else {
-            b = m;
-            gb = gm;
-          }
-        }
-        *t = a + (b - a) * ga / (ga - gb);
-        return true;
-      }
-      t0 = t1;
-      g0 = g1;
-    }
-    *t = t_bottom;
-    return true;
+  bool intersect(const Vec3& o_w, const Vec3& d_w, double footprint_per_m,
+                 double* t) const override {
+    return relief_.intersect(o_w, d_w, footprint_per_m, t);
+  }
+  void intersectAll(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m, size_t n,
+                    double* t) const override {
+    relief_.intersect(o_w, d_w, footprint_per_m, n, t);
   }
 
   double albedo(double x, double y, double fp) const override {
     const double lfp = std::log2(fp);
-    const double h = height_.sampleLog2(x, y, lfp);
+    const double h = relief_.height(x, y, lfp);
     // Lit blade tips are brighter than the shaded ground between them.
     const Layers::Values t = layers_.sample(x, y, lfp);
     const double value =
@@ -222,7 +186,7 @@ class LawnScene : public Scene {
   }
 
   Layers layers_;
-  MipTexture height_;
+  Heightfield relief_;
 };
 
 }  // namespace
@@ -254,6 +218,13 @@ bool Scene::intersect(const Vec3& o_w, const Vec3& d_w, double /*footprint_per_m
   if (d_w.z() > -1e-9 || o_w.z() <= 0.0) return false;
   *t = o_w.z() / -d_w.z();
   return true;
+}
+
+void Scene::intersectAll(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m, size_t n,
+                         double* t) const {
+  for (size_t i = 0; i < n; ++i) {
+    if (!intersect(o_w, d_w[i], footprint_per_m[i], &t[i])) t[i] = -1.0;
+  }
 }
 
 double Scene::targetCoverage(double x, double y, double w, double* reflectance) const {

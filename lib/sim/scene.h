@@ -3,6 +3,7 @@
 // real geometry, so a homography is only approximately valid over it (paper IV.D).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -36,6 +37,10 @@ class Scene {
   // the ray misses. footprint_per_m: pixel footprint per metre of range (for the heightfield's
   // level of detail).
   virtual bool intersect(const Vec3& o_w, const Vec3& d_w, double footprint_per_m, double* t) const;
+  // intersect() for n rays from one origin (a row of pixels): t[i] is negative where ray i
+  // misses, else what intersect() gives.
+  virtual void intersectAll(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m,
+                            size_t n, double* t) const;
   // Mean reflectance over a footprint of side footprint_m around the ground point (x, y).
   virtual double albedo(double x_m, double y_m, double footprint_m) const = 0;
   // Highest ground point: where a resting rig's landing gear stands.

@@ -51,9 +51,35 @@ class MipTexture {
   float sampleLog2(double x_m, double y_m, double log2_footprint_m) const;
   // Bilinear value of the single level whose texel is at least the footprint (no blend
   // between levels: half the cost, for geometry that is sampled many times per ray).
-  float sampleCoarserLevel(double x_m, double y_m, double log2_footprint_m) const;
+  float sampleCoarserLevel(double x_m, double y_m, double log2_footprint_m) const {
+    return sampleLevel(coarserLevel(log2_footprint_m), x_m, y_m);
+  }
+  // The level sampleCoarserLevel reads, and its bilinear value at (x, y).
+  int coarserLevel(double log2_footprint_m) const;
+  float sampleLevel(int level, double x_m, double y_m) const;
   float mean() const { return mean_; }
   double texelSize() const { return texel_m_; }
+
+  // What a sampler evaluating sampleLevel at several points at once needs: level-0 texel
+  // coordinates are u = (cos x + sin y) / texel + offset_u and v = (-sin x + cos y) / texel +
+  // offset_v, a level's are scaled by 2^-level, and its texels are row-major, rows of
+  // `row_stride` floats, indices wrapped with `mask`.
+  struct Placement {
+    double cos, sin, inv_texel_m, offset_u, offset_v;
+  };
+  struct LevelTexels {
+    const float* texels;
+    int row_stride, mask;
+    double scale;
+  };
+  Placement placement() const {
+    return {cos_, sin_, inv_texel_m_, offset_texels_.x(), offset_texels_.y()};
+  }
+  LevelTexels levelTexels(int level) const {
+    const cv::Mat1f& img = levels_[level];
+    return {img[0], static_cast<int>(img.step1()), img.rows - 1,
+            1.0 / static_cast<double>(1 << level)};
+  }
 
  private:
   float bilinear(int level, double u, double v) const;
@@ -92,10 +118,13 @@ inline Vec2 MipTexture::texelCoordinates(double x_m, double y_m) const {
               (-sin_ * x_m + cos_ * y_m) * inv_texel_m_ + offset_texels_.y());
 }
 
-inline float MipTexture::sampleCoarserLevel(double x_m, double y_m, double log2_footprint_m) const {
+inline int MipTexture::coarserLevel(double log2_footprint_m) const {
   const int top = static_cast<int>(levels_.size()) - 1;
-  const int level =
-      std::clamp(static_cast<int>(-detail::floorToInt(log2_texel_m_ - log2_footprint_m)), 0, top);
+  return std::clamp(static_cast<int>(-detail::floorToInt(log2_texel_m_ - log2_footprint_m)), 0,
+                    top);
+}
+
+inline float MipTexture::sampleLevel(int level, double x_m, double y_m) const {
   const Vec2 uv = texelCoordinates(x_m, y_m);
   if (level == 0) return bilinear(0, uv.x(), uv.y());
   const double scale = 1.0 / static_cast<double>(1 << level);
