@@ -3,3 +3,6 @@ hvio_add_module(sim
   SOURCES albedo_cache.cpp heightfield.cpp renderer.cpp scene.cpp sensor_models.cpp simulate.cpp texture.cpp trajectory.cpp
   DEPENDS hvio::io opencv_imgproc ${GeographicLib_LIBRARIES})
 target_include_directories(hvio_sim SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
+# The AVX2 lanes reproduce the scalar arithmetic bit for bit (sim/texture_avx2.h): no fused
+# multiply-adds on either side, whatever -march a build adds.
+target_compile_options(hvio_sim PRIVATE -ffp-contract=off)

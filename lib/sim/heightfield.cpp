@@ -2,46 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define HVIO_HEIGHTFIELD_AVX2 1
-#include <immintrin.h>
-#endif
+#include "sim/texture_avx2.h"
 
 namespace hvio::sim {
 namespace {
 
-#ifdef HVIO_HEIGHTFIELD_AVX2
+#ifdef HVIO_SIM_AVX2
 
 // Heightfield::march for four rays from one origin whose marches read the same level, in the
-// lanes of AVX2 registers. Each lane does the scalar march's arithmetic in its order, without
-// fused multiply-adds (the target is avx2 alone), so each t is bit-identical to the scalar
-// one. The lanes step together until every ray has found its bracket or reached the ground.
+// lanes of AVX2 registers (sim/texture_avx2.h), so each t is bit-identical to the scalar one. The
+// lanes step together until every ray has found its bracket or reached the ground.
 class FourRays {
  public:
-  __attribute__((target("avx2")))
-  FourRays(const MipTexture& heights, int level, const Vec3& o_w, const Vec3* d_w)
-      : ox_(_mm256_set1_pd(o_w.x())),
+  HVIO_SIM_AVX2_TARGET FourRays(const MipTexture& heights, int level, const Vec3& o_w,
+                                const Vec3* d_w)
+      : placement_(heights),
+        level_(heights.levelTexels(level)),
+        ox_(_mm256_set1_pd(o_w.x())),
         oy_(_mm256_set1_pd(o_w.y())),
         oz_(_mm256_set1_pd(o_w.z())),
         dx_(_mm256_setr_pd(d_w[0].x(), d_w[1].x(), d_w[2].x(), d_w[3].x())),
         dy_(_mm256_setr_pd(d_w[0].y(), d_w[1].y(), d_w[2].y(), d_w[3].y())),
-        dz_(_mm256_setr_pd(d_w[0].z(), d_w[1].z(), d_w[2].z(), d_w[3].z())) {
-    const MipTexture::Placement placement = heights.placement();
-    const MipTexture::LevelTexels level_texels = heights.levelTexels(level);
-    cos_ = _mm256_set1_pd(placement.cos);
-    sin_ = _mm256_set1_pd(placement.sin);
-    minus_sin_ = _mm256_set1_pd(-placement.sin);
-    inv_texel_ = _mm256_set1_pd(placement.inv_texel_m);
-    offset_u_ = _mm256_set1_pd(placement.offset_u);
-    offset_v_ = _mm256_set1_pd(placement.offset_v);
-    scale_ = _mm256_set1_pd(level_texels.scale);
-    texels_ = level_texels.texels;
-    row_stride_ = _mm_set1_epi32(level_texels.row_stride);
-    mask_ = _mm_set1_epi32(level_texels.mask);
-  }
+        dz_(_mm256_setr_pd(d_w[0].z(), d_w[1].z(), d_w[2].z(), d_w[3].z())) {}
 
-  __attribute__((target("avx2"))) void march(const Heightfield::March* marches, double* t) const {
+  HVIO_SIM_AVX2_TARGET void march(const Heightfield::March* marches, double* t) const {
     const __m256d t_top =
         _mm256_setr_pd(marches[0].t_top, marches[1].t_top, marches[2].t_top, marches[3].t_top);
     const __m256d t_bottom = _mm256_setr_pd(marches[0].t_bottom, marches[1].t_bottom,
@@ -97,59 +83,29 @@ class FourRays {
 
  private:
   // a + (b - a) ga / (ga - gb), evaluated as the scalar march does.
-  __attribute__((target("avx2"))) static __m256d falsePosition(__m256d a, __m256d ga, __m256d b,
-                                                               __m256d gb) {
+  HVIO_SIM_AVX2_TARGET static __m256d falsePosition(__m256d a, __m256d ga, __m256d b, __m256d gb) {
     return _mm256_add_pd(
         a, _mm256_div_pd(_mm256_mul_pd(_mm256_sub_pd(b, a), ga), _mm256_sub_pd(ga, gb)));
   }
 
   // Height of the ray above the ground at range t: o_z + t d_z - sampleLevel(level, x, y).
-  __attribute__((target("avx2"))) __m256d gap(__m256d t) const {
-    const __m256d x = _mm256_add_pd(ox_, _mm256_mul_pd(t, dx_));
-    const __m256d y = _mm256_add_pd(oy_, _mm256_mul_pd(t, dy_));
-    const __m256d u = _mm256_add_pd(
-        _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(cos_, x), _mm256_mul_pd(sin_, y)), inv_texel_),
-        offset_u_);
-    const __m256d v = _mm256_add_pd(
-        _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(minus_sin_, x), _mm256_mul_pd(cos_, y)),
-                      inv_texel_),
-        offset_v_);
-    // Texel centres sit at integer + 0.5; the scale is a power of two, exact also at level 0.
-    const __m256d half = _mm256_set1_pd(0.5);
-    const __m256d fu = _mm256_sub_pd(_mm256_mul_pd(u, scale_), half);
-    const __m256d fv = _mm256_sub_pd(_mm256_mul_pd(v, scale_), half);
-    const __m256d floor_u = _mm256_floor_pd(fu), floor_v = _mm256_floor_pd(fv);
-    const __m128 au = _mm256_cvtpd_ps(_mm256_sub_pd(fu, floor_u));
-    const __m128 av = _mm256_cvtpd_ps(_mm256_sub_pd(fv, floor_v));
-    // Integer-valued, so the conversion is exact within +-2^31 texels (thousands of km; the
-    // mask keeps any index in the level).
-    const __m128i one = _mm_set1_epi32(1);
-    const __m128i x0 = _mm_and_si128(_mm256_cvtpd_epi32(floor_u), mask_);
-    const __m128i y0 = _mm_and_si128(_mm256_cvtpd_epi32(floor_v), mask_);
-    const __m128i x1 = _mm_and_si128(_mm_add_epi32(x0, one), mask_);
-    const __m128i row0 = _mm_mullo_epi32(y0, row_stride_);
-    const __m128i row1 = _mm_mullo_epi32(_mm_and_si128(_mm_add_epi32(y0, one), mask_), row_stride_);
-    const __m128 v00 = _mm_i32gather_ps(texels_, _mm_add_epi32(row0, x0), 4);
-    const __m128 v10 = _mm_i32gather_ps(texels_, _mm_add_epi32(row0, x1), 4);
-    const __m128 v01 = _mm_i32gather_ps(texels_, _mm_add_epi32(row1, x0), 4);
-    const __m128 v11 = _mm_i32gather_ps(texels_, _mm_add_epi32(row1, x1), 4);
-    // detail::bilerp, lane by lane.
-    const __m128 top = _mm_add_ps(v00, _mm_mul_ps(au, _mm_sub_ps(v10, v00)));
-    const __m128 bottom = _mm_add_ps(v01, _mm_mul_ps(au, _mm_sub_ps(v11, v01)));
-    const __m128 height = _mm_add_ps(top, _mm_mul_ps(av, _mm_sub_ps(bottom, top)));
-    return _mm256_sub_pd(_mm256_add_pd(oz_, _mm256_mul_pd(t, dz_)), _mm256_cvtps_pd(height));
+  HVIO_SIM_AVX2_TARGET __m256d gap(__m256d t) const {
+    __m256d u, v;
+    placement_(_mm256_add_pd(ox_, _mm256_mul_pd(t, dx_)), _mm256_add_pd(oy_, _mm256_mul_pd(t, dy_)),
+               &u, &v);
+    return _mm256_sub_pd(_mm256_add_pd(oz_, _mm256_mul_pd(t, dz_)),
+                         _mm256_cvtps_pd(avx2::bilinear(level_, u, v)));
   }
 
+  avx2::TexelPlacement placement_;
+  MipTexture::LevelTexels level_;
   __m256d ox_, oy_, oz_, dx_, dy_, dz_;
-  __m256d cos_, sin_, minus_sin_, inv_texel_, offset_u_, offset_v_, scale_;
-  const float* texels_;
-  __m128i row_stride_, mask_;
 };
 
 // The only entry from code built for any x86-64: no AVX type crosses it.
-__attribute__((target("avx2"))) void marchFourRays(const MipTexture& heights,
-                                                   const Heightfield::March* marches,
-                                                   const Vec3& o_w, const Vec3* d_w, double* t) {
+HVIO_SIM_AVX2_TARGET void marchFourRays(const MipTexture& heights,
+                                        const Heightfield::March* marches, const Vec3& o_w,
+                                        const Vec3* d_w, double* t) {
   FourRays(heights, marches[0].level, o_w, d_w).march(marches, t);
 }
 
@@ -157,34 +113,34 @@ __attribute__((target("avx2"))) void marchFourRays(const MipTexture& heights,
 
 }  // namespace
 
-bool Heightfield::marchesFourRaysAtOnce() {
-#ifdef HVIO_HEIGHTFIELD_AVX2
-  return __builtin_cpu_supports("avx2");
-#else
-  return false;
+Heightfield::Heightfield(MipTexture heights, double max_height_m)
+    : heights_(std::move(heights)), max_height_m_(max_height_m), four_lanes_(false) {
+#ifdef HVIO_SIM_AVX2
+  four_lanes_ = avx2::cpuHasAvx2() && avx2::gathersReach(heights_);
 #endif
 }
 
-bool Heightfield::plan(const Vec3& o, const Vec3& d, double footprint_per_m, March* march) const {
-  if (d.z() > -1e-6 || o.z() <= 0.0) return false;
-  march->t_top = std::max(0.0, (o.z() - max_height_m_) / -d.z());
-  march->t_bottom = o.z() / -d.z();
+bool Heightfield::plan(const Vec3& o_w, const Vec3& d_w, double footprint_per_m,
+                       March* march) const {
+  if (d_w.z() > -1e-6 || o_w.z() <= 0.0) return false;
+  march->t_top = std::max(0.0, (o_w.z() - max_height_m_) / -d_w.z());
+  march->t_bottom = o_w.z() / -d_w.z();
   // Level of detail from the range at the top of the slab. The filtered heightfield is smooth
   // on the scale of its level's texel; steps of two texels only miss grazing hits on detail
   // finer than the pixel footprint.
   const double fp = std::max(footprint_per_m * march->t_top, 1e-6);
   march->level = heights_.coarserLevel(std::log2(fp));
   const double step_xy = 2.0 * std::max(fp, heights_.texelSize());
-  const double horizontal = (march->t_bottom - march->t_top) * std::hypot(d.x(), d.y());
+  const double horizontal = (march->t_bottom - march->t_top) * std::hypot(d_w.x(), d_w.y());
   march->steps = std::clamp(static_cast<int>(std::ceil(horizontal / step_xy)), 1, 96);
   march->dt = (march->t_bottom - march->t_top) / march->steps;
   return true;
 }
 
-double Heightfield::march(const March& march, const Vec3& o, const Vec3& d) const {
+double Heightfield::march(const March& march, const Vec3& o_w, const Vec3& d_w) const {
   auto gap = [&](double tt) {
-    return o.z() + tt * d.z() -
-           heights_.sampleLevel(march.level, o.x() + tt * d.x(), o.y() + tt * d.y());
+    return o_w.z() + tt * d_w.z() -
+           heights_.sampleLevel(march.level, o_w.x() + tt * d_w.x(), o_w.y() + tt * d_w.y());
   };
   double t0 = march.t_top, g0 = gap(t0);
   if (g0 <= 0.0) return t0;
@@ -221,32 +177,36 @@ bool Heightfield::intersect(const Vec3& o_w, const Vec3& d_w, double footprint_p
   return true;
 }
 
-void Heightfield::intersect(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m,
-                            size_t n, double* t) const {
-  auto one_ray = [&](size_t i) {
-    if (!intersect(o_w, d_w[i], footprint_per_m[i], &t[i])) t[i] = -1.0;
-  };
-  size_t i = 0;
-#ifdef HVIO_HEIGHTFIELD_AVX2
-  if (marchesFourRaysAtOnce()) {
+size_t Heightfield::intersect(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m,
+                              size_t n, double* t) const {
+  size_t i = 0, in_fours = 0;
+#ifdef HVIO_SIM_AVX2
+  if (four_lanes_) {
     March marches[4];
+    bool planned[4];
     for (; i + 4 <= n; i += 4) {
-      // Four rays march together if all meet the slab and read the same level (neighbouring
-      // pixels but where the footprint crosses a power of two).
-      bool together = true;
-      for (size_t k = 0; k < 4 && together; ++k) {
-        together = plan(o_w, d_w[i + k], footprint_per_m[i + k], &marches[k]) &&
-                   marches[k].level == marches[0].level;
+      for (size_t k = 0; k < 4; ++k) {
+        planned[k] = plan(o_w, d_w[i + k], footprint_per_m[i + k], &marches[k]);
       }
+      const bool together = planned[0] && planned[1] && planned[2] && planned[3] &&
+                            marches[1].level == marches[0].level &&
+                            marches[2].level == marches[0].level &&
+                            marches[3].level == marches[0].level;
       if (together) {
         marchFourRays(heights_, marches, o_w, d_w + i, t + i);
-      } else {
-        for (size_t k = i; k < i + 4; ++k) one_ray(k);
+        in_fours += 4;
+        continue;
+      }
+      for (size_t k = 0; k < 4; ++k) {
+        t[i + k] = planned[k] ? march(marches[k], o_w, d_w[i + k]) : -1.0;
       }
     }
   }
 #endif
-  for (; i < n; ++i) one_ray(i);
+  for (; i < n; ++i) {
+    if (!intersect(o_w, d_w[i], footprint_per_m[i], &t[i])) t[i] = -1.0;
+  }
+  return in_fours;
 }
 
 }  // namespace hvio::sim

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cstddef>
-#include <utility>
 
 #include "core/types.h"
 #include "sim/texture.h"
@@ -13,25 +12,26 @@ namespace hvio::sim {
 
 class Heightfield {
  public:
-  Heightfield(MipTexture heights, double max_height_m)
-      : heights_(std::move(heights)), max_height_m_(max_height_m) {}
+  Heightfield(MipTexture heights, double max_height_m);
 
   // First intersection of the ray o + t d (d unit, pointing down); false if the ray points up
   // or starts below the ground. footprint_per_m: pixel footprint per metre of range.
   bool intersect(const Vec3& o_w, const Vec3& d_w, double footprint_per_m, double* t) const;
-  // The same for n rays from one origin: t[i] is negative where ray i misses. Four rays are
-  // marched at once where the CPU has AVX2; every t is the same as the single ray's.
-  void intersect(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m, size_t n,
-                 double* t) const;
+  // The same for n rays from one origin: t[i] is negative where ray i misses, else bit for bit
+  // the single ray's. Groups of four neighbouring rays that read the same mip level march at
+  // once in AVX2 lanes where marchesFourRaysAtOnce(); returns how many rays did.
+  size_t intersect(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m, size_t n,
+                   double* t) const;
   // Height at (x, y) averaged over the footprint (trilinear).
   float height(double x_m, double y_m, double log2_footprint_m) const {
     return heights_.sampleLog2(x_m, y_m, log2_footprint_m);
   }
-  // Whether intersect() over several rays uses the four-ray march on this CPU.
-  static bool marchesFourRaysAtOnce();
+  const MipTexture& heights() const { return heights_; }
+  // The CPU has AVX2 (and the heights' texel indices fit its gathers).
+  bool marchesFourRaysAtOnce() const { return four_lanes_; }
 
-  // One ray's march: samples at t_top + i dt for i = 0..steps (t_top + steps dt = t_bottom,
-  // where the ray meets z = 0) in the heights' mip level `level`.
+  // One ray's march: the heights of mip level `level` sampled at t_top + i dt for
+  // i = 0..steps (dt = (t_bottom - t_top) / steps; the ray meets z = 0 at t_bottom).
   struct March {
     double t_top, t_bottom, dt;
     int steps, level;
@@ -43,6 +43,7 @@ class Heightfield {
 
   MipTexture heights_;
   double max_height_m_;
+  bool four_lanes_;
 };
 
 }  // namespace hvio::sim

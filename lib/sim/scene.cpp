@@ -89,9 +89,7 @@ class HelipadScene : public Scene {
       const double paint = paintCoverage(x, y, fp);
       value += paint * (0.82 * (1.0 + 0.03 * t.fine) - value);
     }
-    double target = 0.0;
-    const double coverage = targetCoverage(x, y, fp, &target);
-    return value + coverage * (target - value);
+    return withTargets(x, y, fp, value);
   }
 
  private:
@@ -129,10 +127,7 @@ class AsphaltScene : public Scene {
     const double dash_y = y - 6.0 * std::floor(y / 6.0);
     const double line = edgeCoverage(0.075 - std::abs(x - 1.5), fp) *
                         edgeCoverage(1.5 - std::abs(dash_y - 1.5), fp);
-    double result = value + line * (0.8 - value);
-    double target = 0.0;
-    const double coverage = targetCoverage(x, y, fp, &target);
-    return result + coverage * (target - result);
+    return withTargets(x, y, fp, value + line * (0.8 - value));
   }
 
  private:
@@ -165,9 +160,7 @@ class LawnScene : public Scene {
     const Layers::Values t = layers_.sample(x, y, lfp);
     const double value =
         0.3 + 0.05 * t.coarse + 0.05 * t.mid + 0.09 * tanhOf2x(t.fine) + 0.6 * (h - kMeanHeightM);
-    double target = 0.0;
-    const double coverage = targetCoverage(x, y, fp, &target);
-    return value + coverage * (target - value);
+    return withTargets(x, y, fp, value);
   }
 
   double supportHeight() const override { return 0.14; }
@@ -227,7 +220,7 @@ void Scene::intersectAll(const Vec3& o_w, const Vec3* d_w, const double* footpri
   }
 }
 
-double Scene::targetCoverage(double x, double y, double w, double* reflectance) const {
+double Scene::withTargets(double x, double y, double w, double ground) const {
   for (const GroundTarget& target : targets_) {
     const double dx = x - target.center_w_m.x(), dy = y - target.center_w_m.y();
     const double half = 0.5 * target.size_m;
@@ -235,10 +228,10 @@ double Scene::targetCoverage(double x, double y, double w, double* reflectance) 
     // The box-filtered sign pattern is separable, so the filtered saddle stays centred.
     const double sx = std::clamp(2.0 * dx / w, -1.0, 1.0);
     const double sy = std::clamp(2.0 * dy / w, -1.0, 1.0);
-    *reflectance = 0.08 + 0.8 * (0.5 + 0.5 * sx * sy);
-    return boxCoverage(dx, dy, 0.0, 0.0, half, half, w);
+    const double reflectance = 0.08 + 0.8 * (0.5 + 0.5 * sx * sy);
+    return ground + boxCoverage(dx, dy, 0.0, 0.0, half, half, w) * (reflectance - ground);
   }
-  return 0.0;
+  return ground;
 }
 
 }  // namespace hvio::sim

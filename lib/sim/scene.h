@@ -48,8 +48,8 @@ class Scene {
   const std::vector<GroundTarget>& targets() const { return targets_; }
 
  protected:
-  // Coverage in [0, 1] and reflectance of the ground targets at (x, y); coverage 0 off them.
-  double targetCoverage(double x_m, double y_m, double footprint_m, double* reflectance) const;
+  // The albedo `ground` at (x, y) with the ground targets painted over it.
+  double withTargets(double x_m, double y_m, double footprint_m, double ground) const;
 
   std::vector<GroundTarget> targets_;
 };

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -11,9 +12,12 @@
 namespace hvio::sim {
 namespace {
 
-// Rows of rays fanning out of one origin, as a camera's pixel rows do: directions up to 60 deg
-// off the nadir in one plane, footprints growing along the row so that the level of detail
-// changes within it, a few rays pointing up or along the ground.
+constexpr double kMaxHeightM = 0.2;
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// A row of rays fanning out of one origin, as a camera's pixel row does: directions up to
+// 60 deg off the nadir, plus one pointing up and one along the ground (both rejected).
 std::vector<Vec3> fanOfRays(std::mt19937_64* rng, size_t n) {
   std::uniform_real_distribution<double> angle(-1.05, 1.05), tilt(-0.3, 0.3);
   const double azimuth = angle(*rng), across = tilt(*rng);
@@ -24,50 +28,88 @@ std::vector<Vec3> fanOfRays(std::mt19937_64* rng, size_t n) {
                 std::sin(along) * std::sin(azimuth) + across * std::cos(azimuth), -std::cos(along))
                .normalized();
   }
-  d[n / 3] = Vec3(0.6, 0.0, 0.8);    // up
-  d[n / 2] = Vec3(1.0, 0.0, -1e-7);  // along the ground: no hit within the march's bounds
+  d[n / 3] = Vec3(0.6, 0.0, 0.8);
+  d[n / 2] = Vec3(1.0, 0.0, -1e-7);
   return d;
 }
 
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+// The lawn's grass relief, and square blocks of 0.2 m with gaps of 0.02 m: rays above the
+// blocks' tops hit at the slab's top in some lanes of a group and march in the others.
+std::vector<MipTexture> reliefs() {
+  cv::Mat1f grass = spectralNoise(256, 5, 3.0, 60.0, 0.7);
+  for (float& h : grass) h = static_cast<float>(std::clamp(0.09 + 0.045 * h, 0.0, kMaxHeightM));
+  cv::Mat1f blocks(256, 256);
+  for (int r = 0; r < blocks.rows; ++r) {
+    for (int c = 0; c < blocks.cols; ++c) {
+      blocks(r, c) = ((r / 16 + c / 16) % 2 == 0) ? static_cast<float>(kMaxHeightM) : 0.02f;
+    }
+  }
+  return {MipTexture(grass, 0.004, 0.77, Vec2(0.11, 0.53)),
+          MipTexture(blocks, 0.01, 0.3, Vec2(0.2, 0.7))};
+}
 
 TEST(Heightfield, RowsOfRaysMeetTheGroundWhereEachRayDoes) {
-  // The renderer casts a pixel row at once (four rays per AVX2 march where the CPU has it);
-  // each range must be the single ray's to the bit, so that the images do not depend on it.
+  // The renderer casts a pixel row at once, four rays per AVX2 march; each range must be the
+  // single ray's to the bit, so that the images do not depend on the CPU.
+  std::mt19937_64 rng(3);
+  for (const MipTexture& heights : reliefs()) {
+    const Heightfield field(heights, kMaxHeightM);
+    if (!field.marchesFourRaysAtOnce()) GTEST_SKIP() << "no AVX2: rows are marched ray by ray";
+    size_t rays = 0, in_fours = 0, misses = 0;
+    // Origins near the world's origin and 3e7 m away, where texel indices pass 2^31.
+    for (const double offset_m : {0.0, 3e7}) {
+      for (const double height_m : {0.05, 0.15, 0.35, 1.0, 6.0, 30.0}) {
+        for (int row = 0; row < 20; ++row) {
+          std::uniform_real_distribution<double> xy(-50.0, 50.0);
+          const Vec3 o_w(offset_m + xy(rng), xy(rng), height_m);
+          const size_t n = 641;  // not a multiple of four: the last ray goes alone
+          const std::vector<Vec3> d_w = fanOfRays(&rng, n);
+          // Footprints growing along the row, so that the level changes within it; every
+          // fourth row at the finest level.
+          std::vector<double> footprint_per_m(n), t(n, 0.0);
+          for (size_t i = 0; i < n; ++i) {
+            footprint_per_m[i] = row % 4 == 0 ? 0.0 : 1e-3 * (1.0 + 3.0 * i / n);
+          }
+          in_fours += field.intersect(o_w, d_w.data(), footprint_per_m.data(), n, t.data());
+          rays += n;
+          for (size_t i = 0; i < n; ++i) {
+            double t_single = 0.0;
+            if (!field.intersect(o_w, d_w[i], footprint_per_m[i], &t_single)) {
+              ++misses;
+              EXPECT_LT(t[i], 0.0) << "ray " << i << " at " << height_m << " m";
+              continue;
+            }
+            EXPECT_TRUE(sameBits(t[i], t_single))
+                << "ray " << i << " at " << height_m << " m: " << t[i] << " against " << t_single;
+          }
+        }
+      }
+    }
+    EXPECT_EQ(misses, 2u * 2 * 6 * 20);  // the upward and the grazing ray of each row
+    // All but the groups holding a rejected ray, a level change or the last ray.
+    EXPECT_GT(in_fours, rays * 9 / 10);
+  }
+}
+
+TEST(Heightfield, LawnSceneCastsRowsThroughItsHeightfield) {
+  // Through the scene, as the renderer calls it: intersectAll against one ray at a time.
   SceneParams params;
   params.texture_size = 256;
   const auto lawn = Scene::create(SceneType::kLawn, params, 7);
-  std::mt19937_64 rng(3);
-  size_t hits = 0, misses = 0, compared = 0;
-  for (const double height_m : {0.05, 0.15, 0.35, 1.0, 6.0, 30.0}) {
-    for (int row = 0; row < 40; ++row) {
-      const Vec3 o_w(std::uniform_real_distribution<double>(-50.0, 50.0)(rng),
-                     std::uniform_real_distribution<double>(-50.0, 50.0)(rng), height_m);
-      const size_t n = 641;  // not a multiple of four: the last ray goes alone
-      const std::vector<Vec3> d_w = fanOfRays(&rng, n);
-      std::vector<double> footprint_per_m(n), t(n, 0.0);
-      for (size_t i = 0; i < n; ++i) footprint_per_m[i] = 1e-3 * (1.0 + 3.0 * i / n);
-      if (row % 4 == 0) footprint_per_m.assign(n, 0.0);  // the finest level everywhere
-      lawn->intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t.data());
-      for (size_t i = 0; i < n; ++i) {
-        double t_single = 0.0;
-        const bool hit = lawn->intersect(o_w, d_w[i], footprint_per_m[i], &t_single);
-        ++compared;
-        if (!hit) {
-          ++misses;
-          EXPECT_LT(t[i], 0.0) << "ray " << i << " at " << height_m << " m";
-          continue;
-        }
-        ++hits;
-        EXPECT_TRUE(sameBits(t[i], t_single))
-            << "ray " << i << " at " << height_m << " m: " << t[i] << " against " << t_single;
-      }
+  std::mt19937_64 rng(5);
+  const size_t n = 643;
+  for (const double height_m : {0.35, 6.0}) {
+    const Vec3 o_w(1.5, -1.0, height_m);
+    const std::vector<Vec3> d_w = fanOfRays(&rng, n);
+    const std::vector<double> footprint_per_m(n, 1.5e-3);
+    std::vector<double> t(n);
+    lawn->intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t.data());
+    for (size_t i = 0; i < n; ++i) {
+      double t_single = -1.0;
+      lawn->intersect(o_w, d_w[i], footprint_per_m[i], &t_single);
+      EXPECT_TRUE(sameBits(t[i], t_single)) << "ray " << i;
     }
   }
-  // Each row has its upward ray and the grazing one; the rest meet the lawn.
-  EXPECT_EQ(misses, 2u * 6 * 40);
-  EXPECT_EQ(hits + misses, compared);
-  RecordProperty("four_ray_march", Heightfield::marchesFourRaysAtOnce() ? "avx2" : "none");
 }
 
 }  // namespace
