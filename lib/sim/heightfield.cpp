@@ -125,9 +125,9 @@ bool Heightfield::plan(const Vec3& o_w, const Vec3& d_w, double footprint_per_m,
   if (d_w.z() > -1e-6 || o_w.z() <= 0.0) return false;
   march->t_top = std::max(0.0, (o_w.z() - max_height_m_) / -d_w.z());
   march->t_bottom = o_w.z() / -d_w.z();
-  // Level of detail from the range at the top of the slab. The filtered heightfield is smooth
-  // on the scale of its level's texel; steps of two texels only miss grazing hits on detail
-  // finer than the pixel footprint.
+  // Level of detail from the range at the top of the slab; steps of two of its texels. They
+  // jump over blades narrower than a step: 4-13 % of a hovering camera's rays meet the grass
+  // more than 1 cm too far (lib/sim/README.md, Speed).
   const double fp = std::max(footprint_per_m * march->t_top, 1e-6);
   march->level = heights_.coarserLevel(std::log2(fp));
   const double step_xy = 2.0 * std::max(fp, heights_.texelSize());
