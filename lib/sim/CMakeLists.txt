@@ -4,5 +4,6 @@ hvio_add_module(sim
   DEPENDS hvio::io opencv_imgproc ${GeographicLib_LIBRARIES})
 target_include_directories(hvio_sim SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 # The AVX2 lanes reproduce the scalar arithmetic bit for bit (sim/texture_avx2.h): no fused
-# multiply-adds on either side, whatever -march a build adds.
-target_compile_options(hvio_sim PRIVATE -ffp-contract=off)
+# multiply-adds on either side if a build adds -march, also in the inline sampling of
+# sim/texture.h compiled by the targets that use the library.
+target_compile_options(hvio_sim PUBLIC -ffp-contract=off)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include "sim/texture_avx2.h"
@@ -115,6 +116,7 @@ HVIO_SIM_AVX2_TARGET void marchFourRays(const MipTexture& heights,
 
 Heightfield::Heightfield(MipTexture heights, double max_height_m)
     : heights_(std::move(heights)), max_height_m_(max_height_m), four_lanes_(false) {
+  if (heights_.levelCount() == 0) throw std::invalid_argument("heightfield without heights");
 #ifdef HVIO_SIM_AVX2
   four_lanes_ = avx2::cpuHasAvx2() && avx2::gathersReach(heights_);
 #endif
@@ -125,9 +127,10 @@ bool Heightfield::plan(const Vec3& o_w, const Vec3& d_w, double footprint_per_m,
   if (d_w.z() > -1e-6 || o_w.z() <= 0.0) return false;
   march->t_top = std::max(0.0, (o_w.z() - max_height_m_) / -d_w.z());
   march->t_bottom = o_w.z() / -d_w.z();
-  // Level of detail from the range at the top of the slab; steps of two of its texels. They
-  // jump over blades narrower than a step: 4-13 % of a hovering camera's rays meet the grass
-  // more than 1 cm too far (lib/sim/README.md, Speed).
+  // Level of detail from the range at the top of the slab; steps of 2 max(footprint, level-0
+  // texel), one to two texels of that level. They jump over blades narrower than a step: 4-13 %
+  // of a hovering camera's rays meet the grass more than 1 cm too far (lib/sim/README.md,
+  // Speed).
   const double fp = std::max(footprint_per_m * march->t_top, 1e-6);
   march->level = heights_.coarserLevel(std::log2(fp));
   const double step_xy = 2.0 * std::max(fp, heights_.texelSize());
@@ -177,8 +180,8 @@ bool Heightfield::intersect(const Vec3& o_w, const Vec3& d_w, double footprint_p
   return true;
 }
 
-size_t Heightfield::intersect(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m,
-                              size_t n, double* t) const {
+size_t Heightfield::intersectAll(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m,
+                                 size_t n, double* t) const {
   size_t i = 0, in_fours = 0;
 #ifdef HVIO_SIM_AVX2
   if (four_lanes_) {

@@ -12,22 +12,24 @@ namespace hvio::sim {
 
 class Heightfield {
  public:
+  // Throws std::invalid_argument if `heights` has no texels.
   Heightfield(MipTexture heights, double max_height_m);
 
   // First intersection of the ray o + t d (d unit, pointing down); false if the ray points up
   // or starts below the ground. footprint_per_m: pixel footprint per metre of range.
   bool intersect(const Vec3& o_w, const Vec3& d_w, double footprint_per_m, double* t) const;
-  // The same for n rays from one origin: t[i] is negative where ray i misses, else bit for bit
-  // the single ray's. Groups of four neighbouring rays that read the same mip level march at
-  // once in AVX2 lanes where marchesFourRaysAtOnce(); returns how many rays did.
-  size_t intersect(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m, size_t n,
-                   double* t) const;
+  // intersect() for n rays from one origin: t[i] is negative where ray i misses, else bit for
+  // bit the single ray's. Where marchesFourRaysAtOnce(), groups of four neighbouring rays that
+  // all meet the slab and read the same mip level march at once in AVX2 lanes; returns how
+  // many rays did.
+  size_t intersectAll(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m, size_t n,
+                      double* t) const;
   // Height at (x, y) averaged over the footprint (trilinear).
   float height(double x_m, double y_m, double log2_footprint_m) const {
     return heights_.sampleLog2(x_m, y_m, log2_footprint_m);
   }
-  const MipTexture& heights() const { return heights_; }
-  // The CPU has AVX2 (and the heights' texel indices fit its gathers).
+  // An x86-64 build by GCC or Clang on a CPU with AVX2, and heights whose texel indices fit
+  // the gathers' int32.
   bool marchesFourRaysAtOnce() const { return four_lanes_; }
 
   // One ray's march: the heights of mip level `level` sampled at t_top + i dt for

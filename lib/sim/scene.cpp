@@ -150,7 +150,7 @@ class LawnScene : public Scene {
   }
   void intersectAll(const Vec3& o_w, const Vec3* d_w, const double* footprint_per_m, size_t n,
                     double* t) const override {
-    relief_.intersect(o_w, d_w, footprint_per_m, n, t);
+    relief_.intersectAll(o_w, d_w, footprint_per_m, n, t);
   }
 
   double albedo(double x, double y, double fp) const override {

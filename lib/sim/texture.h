@@ -59,6 +59,7 @@ class MipTexture {
   float sampleLevel(int level, double x_m, double y_m) const;
   float mean() const { return mean_; }
   double texelSize() const { return texel_m_; }
+  int levelCount() const { return static_cast<int>(levels_.size()); }
 
   // What a sampler evaluating sampleLevel at several points at once needs: level-0 texel
   // coordinates are u = (cos x + sin y) / texel + offset_u and v = (-sin x + cos y) / texel +

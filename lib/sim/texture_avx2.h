@@ -1,8 +1,8 @@
 // MipTexture sampling at four points in the lanes of AVX2 registers, bit-identical to the
-// scalar sampling: each lane does the scalar arithmetic in its order, without fused
-// multiply-adds (the target is avx2 alone). Internal to lib/sim: include it only where
-// HVIO_SIM_AVX2 is defined, and call it only from functions with HVIO_SIM_AVX2_TARGET behind
-// a check of AVX2 on the CPU.
+// scalar sampling: each lane does the scalar arithmetic in its order. That holds as long as
+// neither side fuses multiply-adds (hvio_sim is built with -ffp-contract=off) and nothing is
+// built with -ffast-math. Internal to lib/sim: use what it declares under #ifdef HVIO_SIM_AVX2,
+// and only from functions with HVIO_SIM_AVX2_TARGET behind cpuHasAvx2().
 #pragma once
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))

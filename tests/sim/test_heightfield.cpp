@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -33,29 +34,30 @@ std::vector<Vec3> fanOfRays(std::mt19937_64* rng, size_t n) {
   return d;
 }
 
-// The lawn's grass relief, and square blocks of 0.2 m with gaps of 0.02 m: rays above the
-// blocks' tops hit at the slab's top in some lanes of a group and march in the others.
+// The lawn's grass relief, and a pattern of 0.16 m squares 0.2, 0 and 0.05 m high: rays
+// above the high squares hit the slab's top, rays over the bare ground reach z = 0 without a
+// bracket, and a group of four rays can mix both with ordinary hits.
 std::vector<MipTexture> reliefs() {
   cv::Mat1f grass = spectralNoise(256, 5, 3.0, 60.0, 0.7);
   for (float& h : grass) h = static_cast<float>(std::clamp(0.09 + 0.045 * h, 0.0, kMaxHeightM));
-  cv::Mat1f blocks(256, 256);
-  for (int r = 0; r < blocks.rows; ++r) {
-    for (int c = 0; c < blocks.cols; ++c) {
-      blocks(r, c) = ((r / 16 + c / 16) % 2 == 0) ? static_cast<float>(kMaxHeightM) : 0.02f;
-    }
+  cv::Mat1f squares(256, 256);
+  const float kSquareHeightsM[3] = {static_cast<float>(kMaxHeightM), 0.0f, 0.05f};
+  for (int r = 0; r < squares.rows; ++r) {
+    for (int c = 0; c < squares.cols; ++c) squares(r, c) = kSquareHeightsM[(r / 16 + c / 16) % 3];
   }
   return {MipTexture(grass, 0.004, 0.77, Vec2(0.11, 0.53)),
-          MipTexture(blocks, 0.01, 0.3, Vec2(0.2, 0.7))};
+          MipTexture(squares, 0.01, 0.3, Vec2(0.2, 0.7))};
 }
 
 TEST(Heightfield, RowsOfRaysMeetTheGroundWhereEachRayDoes) {
   // The renderer casts a pixel row at once, four rays per AVX2 march; each range must be the
   // single ray's to the bit, so that the images do not depend on the CPU.
   std::mt19937_64 rng(3);
-  for (const MipTexture& heights : reliefs()) {
+  const std::vector<MipTexture> all_reliefs = reliefs();
+  for (const MipTexture& heights : all_reliefs) {
     const Heightfield field(heights, kMaxHeightM);
     if (!field.marchesFourRaysAtOnce()) GTEST_SKIP() << "no AVX2: rows are marched ray by ray";
-    size_t rays = 0, in_fours = 0, misses = 0;
+    size_t rays = 0, in_fours = 0, misses = 0, mixed_groups = 0, at_bottom = 0;
     // Origins near the world's origin and 3e7 m away, where texel indices pass 2^31.
     for (const double offset_m : {0.0, 3e7}) {
       for (const double height_m : {0.05, 0.15, 0.35, 1.0, 6.0, 30.0}) {
@@ -70,8 +72,17 @@ TEST(Heightfield, RowsOfRaysMeetTheGroundWhereEachRayDoes) {
           for (size_t i = 0; i < n; ++i) {
             footprint_per_m[i] = row % 4 == 0 ? 0.0 : 1e-3 * (1.0 + 3.0 * i / n);
           }
-          in_fours += field.intersect(o_w, d_w.data(), footprint_per_m.data(), n, t.data());
+          in_fours += field.intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t.data());
           rays += n;
+          // The march's special cases, as Heightfield's plan computes their ranges.
+          for (size_t g = 0; g + 4 <= n; g += 4) {
+            int top = 0;
+            for (size_t i = g; i < g + 4; ++i) {
+              top += t[i] == std::max(0.0, (o_w.z() - kMaxHeightM) / -d_w[i].z());
+            }
+            mixed_groups += top > 0 && top < 4;
+          }
+          for (size_t i = 0; i < n; ++i) at_bottom += t[i] == o_w.z() / -d_w[i].z();
           for (size_t i = 0; i < n; ++i) {
             double t_single = 0.0;
             if (!field.intersect(o_w, d_w[i], footprint_per_m[i], &t_single)) {
@@ -88,7 +99,15 @@ TEST(Heightfield, RowsOfRaysMeetTheGroundWhereEachRayDoes) {
     EXPECT_EQ(misses, 2u * 2 * 6 * 20);  // the upward and the grazing ray of each row
     // All but the groups holding a rejected ray, a level change or the last ray.
     EXPECT_GT(in_fours, rays * 9 / 10);
+    if (&heights != &all_reliefs.front()) {
+      EXPECT_GT(mixed_groups, 100u);
+      EXPECT_GT(at_bottom, 100u);
+    }
   }
+}
+
+TEST(Heightfield, NeedsHeights) {
+  EXPECT_THROW(Heightfield(MipTexture(), kMaxHeightM), std::invalid_argument);
 }
 
 TEST(Heightfield, LawnSceneCastsRowsThroughItsHeightfield) {
