@@ -128,17 +128,14 @@ void lawnIntersectHover6m(benchmark::State& state) { lawnIntersect(state, false)
 void lawnIntersectRowsHover6m(benchmark::State& state) { lawnIntersect(state, true); }
 
 // How far the lawn's march (steps of one to two texels) lands behind the first crossing of the
-// heightfield it samples, on a relief of the lawn's statistics (4 mm texels, clumps of 1.2-24
-// cm, 0.09 +- 0.045 m clipped to the slab): every 4th pixel ray of cam0 hovering at range(0)
-// cm, against a march in 0.1 mm steps refined by bisection on the same mip level. Counters:
-// the fraction of rays more than 1 cm long and the 90th and 99th percentiles, in metres.
+// heightfield it samples, on the lawn's relief (seed 1): every 4th pixel ray of cam0 hovering at
+// range(0) cm, against a march in 0.1 mm steps refined by bisection on the same mip level.
+// Counters: the fraction of rays more than 1 cm long and the 90th and 99th percentiles, in metres.
 void lawnMarchMisses(benchmark::State& state) {
   const Setup setup(SceneType::kLawn);
   const double height_m = 0.01 * static_cast<double>(state.range(0));
-  cv::Mat1f heights = spectralNoise(2048, 5, 3.0, 60.0, 0.7);
-  for (float& h : heights) h = static_cast<float>(std::clamp(0.09 + 0.045 * h, 0.0, 0.2));
-  const MipTexture texture(heights, 0.004, 0.77, hvio::Vec2(0.11, 0.53));
-  const Heightfield field(texture, 0.2);
+  const MipTexture texture = lawnRelief(2048, 1);
+  const Heightfield field(texture, kLawnMaxHeightM);
   const hvio::CameraModel& model = setup.calib.cam0.model;
   const double pixel_angle = 2.0 * std::atan(0.5 * model.width() / model.fu()) / model.width();
   const SE3 T_w_c = SE3(hvio::Quat::Identity(), Vec3(0.3, 0.2, height_m)) * setup.calib.cam0.T_b_c;
@@ -150,21 +147,21 @@ void lawnMarchMisses(benchmark::State& state) {
       for (int u = 0; u < model.width(); u += 4) {
         const Vec3 d = T_w_c.quat() * model.unproject(hvio::Vec2(u, v)).normalized();
         double t = 0.0;
+        Heightfield::March march{};
         if (!field.intersect(o, d, pixel_angle, &t)) continue;
-        const double t_top = std::max(0.0, (o.z() - 0.2) / -d.z()), t_bottom = o.z() / -d.z();
-        const int level = texture.coarserLevel(std::log2(std::max(pixel_angle * t_top, 1e-6)));
+        field.plan(o, d, pixel_angle, &march);
         const auto gap = [&](double tt) {
           return o.z() + tt * d.z() -
-                 texture.sampleLevel(level, o.x() + tt * d.x(), o.y() + tt * d.y());
+                 texture.sampleLevel(march.level, o.x() + tt * d.x(), o.y() + tt * d.y());
         };
-        double hi = t_top;
-        while (gap(hi) > 0.0 && hi < t_bottom) hi += 1e-4;
-        double lo = std::max(t_top, hi - 1e-4);
+        double hi = march.t_top;
+        while (gap(hi) > 0.0 && hi < march.t_bottom) hi += 1e-4;
+        double lo = std::max(march.t_top, hi - 1e-4);
         for (int k = 0; k < 40 && gap(lo) > 0.0; ++k) {
           const double mid = 0.5 * (lo + hi);
           (gap(mid) > 0.0 ? lo : hi) = mid;
         }
-        error_m.push_back(std::abs(t - std::min(hi, t_bottom)));
+        error_m.push_back(std::abs(t - std::min(hi, march.t_bottom)));
       }
     }
   }

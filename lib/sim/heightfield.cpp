@@ -67,7 +67,7 @@ class FourRays {
       a = _mm256_blendv_pd(t_top, a, bracketed);
       b = _mm256_blendv_pd(t_bottom, b, bracketed);
       ga = _mm256_blendv_pd(one, ga, bracketed);
-      gb = _mm256_blendv_pd(_mm256_sub_pd(zero, one), gb, bracketed);
+      gb = _mm256_blendv_pd(_mm256_set1_pd(-1.0), gb, bracketed);
       for (int k = 0; k < 2; ++k) {
         const __m256d m = falsePosition(a, ga, b, gb);
         const __m256d gm = gap(m);

@@ -38,9 +38,10 @@ class Heightfield {
     double t_top, t_bottom, dt;
     int steps, level;
   };
+  // The march of intersect(); false where intersect() is.
+  bool plan(const Vec3& o_w, const Vec3& d_w, double footprint_per_m, March* march) const;
 
  private:
-  bool plan(const Vec3& o_w, const Vec3& d_w, double footprint_per_m, March* march) const;
   double march(const March& march, const Vec3& o_w, const Vec3& d_w) const;
 
   MipTexture heights_;

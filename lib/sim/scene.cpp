@@ -138,11 +138,7 @@ class LawnScene : public Scene {
  public:
   LawnScene(const SceneParams& params, uint64_t seed)
       : layers_(params, seed, 2.0, 48.0),
-        // Grass relief: 4 mm texels, clumps of 1.2-24 cm, heights clipped to [0, 0.2] m.
-        relief_(
-            MipTexture(shapeHeights(spectralNoise(params.texture_size, seed + 4, 3.0, 60.0, 0.7)),
-                       0.004, 0.77, Vec2(0.11, 0.53)),
-            kLawnMaxHeightM) {}
+        relief_(lawnRelief(params.texture_size, seed), kLawnMaxHeightM) {}
 
   bool intersect(const Vec3& o_w, const Vec3& d_w, double footprint_per_m,
                  double* t) const override {
@@ -158,31 +154,27 @@ class LawnScene : public Scene {
     const double h = relief_.height(x, y, lfp);
     // Lit blade tips are brighter than the shaded ground between them.
     const Layers::Values t = layers_.sample(x, y, lfp);
-    const double value =
-        0.3 + 0.05 * t.coarse + 0.05 * t.mid + 0.09 * tanhOf2x(t.fine) + 0.6 * (h - kMeanHeightM);
+    const double value = 0.3 + 0.05 * t.coarse + 0.05 * t.mid + 0.09 * tanhOf2x(t.fine) +
+                         0.6 * (h - kLawnMeanHeightM);
     return withTargets(x, y, fp, value);
   }
 
   double supportHeight() const override { return 0.14; }
 
  private:
-  static constexpr double kMeanHeightM = 0.09;
-
-  static cv::Mat1f shapeHeights(cv::Mat1f noise) {
-    for (int r = 0; r < noise.rows; ++r) {
-      for (int c = 0; c < noise.cols; ++c) {
-        noise(r, c) = static_cast<float>(
-            std::clamp(kMeanHeightM + 0.045 * noise(r, c), 0.0, kLawnMaxHeightM));
-      }
-    }
-    return noise;
-  }
-
   Layers layers_;
   Heightfield relief_;
 };
 
 }  // namespace
+
+MipTexture lawnRelief(int texture_size, uint64_t seed) {
+  cv::Mat1f heights = spectralNoise(texture_size, seed + 4, 3.0, 60.0, 0.7);
+  for (float& h : heights) {
+    h = static_cast<float>(std::clamp(kLawnMeanHeightM + 0.045 * h, 0.0, kLawnMaxHeightM));
+  }
+  return MipTexture(heights, 0.004, 0.77, Vec2(0.11, 0.53));
+}
 
 std::unique_ptr<Scene> Scene::create(SceneType type, const SceneParams& params, uint64_t seed) {
   std::unique_ptr<Scene> scene;

@@ -16,6 +16,11 @@ namespace hvio::sim {
 enum class SceneType { kHelipad, kAsphalt, kLawn };
 
 constexpr double kLawnMaxHeightM = 0.2;
+constexpr double kLawnMeanHeightM = 0.09;
+
+// The lawn's grass relief for a scene seed: 4 mm texels, clumps of 1.2-24 cm, heights
+// kLawnMeanHeightM +- 0.045 m clipped to [0, kLawnMaxHeightM].
+MipTexture lawnRelief(int texture_size, uint64_t seed);
 
 // A square ground control target split into four quadrants (dark top-left/bottom-right):
 // its centre is a saddle corner whose world position is known exactly.

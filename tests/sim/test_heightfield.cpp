@@ -13,7 +13,7 @@
 namespace hvio::sim {
 namespace {
 
-constexpr double kMaxHeightM = 0.2;
+constexpr double kMaxHeightM = kLawnMaxHeightM;
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -38,15 +38,12 @@ std::vector<Vec3> fanOfRays(std::mt19937_64* rng, size_t n) {
 // above the high squares hit the slab's top, rays over the bare ground reach z = 0 without a
 // bracket, and a group of four rays can mix both with ordinary hits.
 std::vector<MipTexture> reliefs() {
-  cv::Mat1f grass = spectralNoise(256, 5, 3.0, 60.0, 0.7);
-  for (float& h : grass) h = static_cast<float>(std::clamp(0.09 + 0.045 * h, 0.0, kMaxHeightM));
   cv::Mat1f squares(256, 256);
   const float kSquareHeightsM[3] = {static_cast<float>(kMaxHeightM), 0.0f, 0.05f};
   for (int r = 0; r < squares.rows; ++r) {
     for (int c = 0; c < squares.cols; ++c) squares(r, c) = kSquareHeightsM[(r / 16 + c / 16) % 3];
   }
-  return {MipTexture(grass, 0.004, 0.77, Vec2(0.11, 0.53)),
-          MipTexture(squares, 0.01, 0.3, Vec2(0.2, 0.7))};
+  return {lawnRelief(256, 1), MipTexture(squares, 0.01, 0.3, Vec2(0.2, 0.7))};
 }
 
 TEST(Heightfield, RowsOfRaysMeetTheGroundWhereEachRayDoes) {
@@ -74,15 +71,18 @@ TEST(Heightfield, RowsOfRaysMeetTheGroundWhereEachRayDoes) {
           }
           in_fours += field.intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t.data());
           rays += n;
-          // The march's special cases, as Heightfield's plan computes their ranges.
+          // The march's special cases: a range that is its plan's t_top or t_bottom.
+          std::vector<Heightfield::March> marches(n);
+          std::vector<bool> planned(n);
+          for (size_t i = 0; i < n; ++i) {
+            planned[i] = field.plan(o_w, d_w[i], footprint_per_m[i], &marches[i]);
+            at_bottom += planned[i] && t[i] == marches[i].t_bottom;
+          }
           for (size_t g = 0; g + 4 <= n; g += 4) {
             int top = 0;
-            for (size_t i = g; i < g + 4; ++i) {
-              top += t[i] == std::max(0.0, (o_w.z() - kMaxHeightM) / -d_w[i].z());
-            }
+            for (size_t i = g; i < g + 4; ++i) top += planned[i] && t[i] == marches[i].t_top;
             mixed_groups += top > 0 && top < 4;
           }
-          for (size_t i = 0; i < n; ++i) at_bottom += t[i] == o_w.z() / -d_w[i].z();
           for (size_t i = 0; i < n; ++i) {
             double t_single = 0.0;
             if (!field.intersect(o_w, d_w[i], footprint_per_m[i], &t_single)) {
