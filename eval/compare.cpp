@@ -313,8 +313,15 @@ CompareResult runComparison(const CompareOptions& options) {
       row.run_dir = (out / "runs" / (row.dataset + "__" + row.config)).string();
       // A stale run from an earlier comparison must not be evaluated in place of a failed one.
       fs::remove_all(row.run_dir, ec);
-      std::vector<std::string> argv = {options.executable, "run",  "--dataset", dataset,
-                                       "--config",         config, "--out",     row.run_dir};
+      std::vector<std::string> argv = {options.executable};
+      // The run logs as much as this process does: `hvio -q compare` quiets its runs too.
+      if (spdlog::get_level() >= spdlog::level::warn) {
+        argv.push_back("-q");
+      } else if (spdlog::get_level() <= spdlog::level::debug) {
+        argv.push_back("-v");
+      }
+      argv.insert(argv.end(),
+                  {"run", "--dataset", dataset, "--config", config, "--out", row.run_dir});
       for (const std::string& s : options.overrides) argv.insert(argv.end(), {"--set", s});
       spdlog::info("[{}/{}] run {} on {}", result.rows.size() + 1, total, row.config, row.dataset);
       const int rc = runProcess(argv);

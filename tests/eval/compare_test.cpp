@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <spdlog/spdlog.h>
+
 #include "core/error.h"
 #include "eval/fixture.h"
 
@@ -174,6 +176,28 @@ TEST(Compare, AFailedRunIsAFailedRowAndTheOthersAreStillWritten) {
   const std::string md = readAll(r.compare_md);
   EXPECT_NE(md.find("| dataset | bad | failed |"), std::string::npos) << md;
   EXPECT_NE(md.find("| dataset | good | ok | yes |"), std::string::npos) << md;
+}
+
+// `hvio -q compare` (or -v) passes its log level to the runs it starts.
+TEST(Compare, RunsLogAsMuchAsTheComparison) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.configs = {dir + "/good.yaml"};
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  const spdlog::level::level_enum level = spdlog::get_level();
+  std::vector<std::string> calls;
+  for (const spdlog::level::level_enum l :
+       {spdlog::level::info, spdlog::level::warn, spdlog::level::debug}) {
+    spdlog::set_level(l);
+    runComparison(o);
+    calls.push_back(readAll(dir + "/calls.txt"));
+    fs::remove(dir + "/calls.txt");
+  }
+  spdlog::set_level(level);
+  EXPECT_EQ(calls[0].rfind("run --dataset ", 0), 0u) << calls[0];
+  EXPECT_EQ(calls[1].rfind("-q run --dataset ", 0), 0u) << calls[1];
+  EXPECT_EQ(calls[2].rfind("-v run --dataset ", 0), 0u) << calls[2];
 }
 
 TEST(Compare, PlotsPerDatasetAndPerConfig) {
