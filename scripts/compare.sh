@@ -3,26 +3,40 @@
 # VINS-Fusion-like baseline (pnp + fixed 1.5 px) and the paper system (homography + dynamic) on
 # each (the full comparison also the two ablations), evaluate, and write OUT/compare.md and
 # OUT/compare.csv.
-#   scripts/compare.sh [--short | --seeds N] [OUT]
+#   scripts/compare.sh [--short | --seeds N] [--albedo-cache] [OUT]
 #     (default OUT: results/, results-short/ or results-seeds/)
 # --short is what CI runs: the two take-off scenarios cut to 12 s.
 # --seeds N: the four take-offs with seeds 1..N each (textures, noise, vibration), all four
 #   configs; compare.md's summary then says how often each config beats the baseline.
+# --albedo-cache: draw the datasets with hvio simulate's default albedo cache instead of the
+#   reference renderer (render.albedo_cache_mb=0), which the README's tables use.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=full
 seeds=1
-case "${1:-}" in
-  --short)
-    mode=short
-    shift
-    ;;
-  --seeds)
-    mode=seeds
-    seeds=${2:?--seeds needs a number}
-    shift 2
-    ;;
-esac
+renderer=(--set render.albedo_cache_mb=0)
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --short)
+      mode=short
+      shift
+      ;;
+    --seeds)
+      mode=seeds
+      seeds=${2:?--seeds needs a number}
+      shift 2
+      ;;
+    --albedo-cache)
+      renderer=()
+      shift
+      ;;
+    -*)
+      echo "compare.sh: unknown option $1" >&2
+      exit 2
+      ;;
+    *) break ;;
+  esac
+done
 case $mode in
   short) default_out=results-short ;;
   seeds) default_out=results-seeds ;;
@@ -39,7 +53,7 @@ simulate() {  # name scenario [--set ...]
   local extra=()
   [ $mode = short ] && extra=(--duration 12)
   "$hvio" -q simulate --scenario "configs/sim/$scenario.yaml" --out "$out/datasets/$name" \
-    "${extra[@]}" "$@" >/dev/null
+    "${renderer[@]}" "${extra[@]}" "$@" >/dev/null
   datasets+=(--dataset "$out/datasets/$name")
 }
 

@@ -48,9 +48,10 @@ struct SimParams {
   VibrationParams vibration;
   StereoRigParams rig;
   CameraRenderParams render;
-  // Memory for the albedo cache (render.albedo_cache_mb, e.g. 256: the fast mode); 0 evaluates
-  // the scene's albedo at every sample, as the datasets of the results were drawn.
-  double albedo_cache_mb = 0.0;
+  // Memory for the albedo cache (render.albedo_cache_mb, 10^6 bytes). 0 is the reference
+  // renderer: the scene's albedo at every sample, as the datasets of the results are drawn
+  // (scripts/compare.sh sets it), about 1.4-1.7 times slower.
+  double albedo_cache_mb = 256.0;
   IlluminationParams illumination;
   ImuParams imu;
   RtkParams rtk;

@@ -16,8 +16,8 @@
 #include "imu/imu_buffer.h"
 #include "io/asl_files.h"
 #include "io/asl_reader.h"
-#include "io/config.h"
 #include "sim/simulate.h"
+#include "sim_dataset.h"
 
 namespace hvio::test {
 
@@ -32,10 +32,7 @@ struct SimFlight {
 // Simulates `scenario` (with overrides) into dir and runs the front end over it.
 inline SimFlight simulateFlight(const std::string& scenario,
                                 const std::vector<std::string>& overrides, const std::string& dir) {
-  const Config cfg = Config::fromFile(scenario, overrides);
-  const sim::SimParams params = sim::loadSimParams(cfg.root());
-  cfg.checkAllKeysUsed();
-  sim::simulate(params, dir);
+  const sim::SimParams params = simulateReference(scenario, overrides, dir);
   SimFlight f;
   f.g_w = Vec3(0, 0, -sim::originGravityMps2(params.rtk));
   AslDataset dataset(dir);

@@ -27,8 +27,7 @@
 #include "estimator/run.h"
 #include "eval/evaluate.h"
 #include "io/asl_files.h"
-#include "io/config.h"
-#include "sim/simulate.h"
+#include "sim_dataset.h"
 #include "test_utils.h"
 
 namespace hvio::estimator {
@@ -103,10 +102,7 @@ std::pair<int64_t, int> simulateWithBlackout(const std::string& scenario,
                                              const std::string& normal_dir,
                                              const std::string& blackout_dir, double black_start_s,
                                              double black_end_s) {
-  const Config cfg = Config::fromFile(scenario, overrides);
-  const sim::SimParams params = sim::loadSimParams(cfg.root());
-  cfg.checkAllKeysUsed();
-  sim::simulate(params, normal_dir);
+  test::simulateReference(scenario, overrides, normal_dir);
   fs::copy(normal_dir, blackout_dir, fs::copy_options::recursive);
   const int64_t t0_ns =
       readStateCsv(normal_dir + "/mav0/state_groundtruth_estimate0/data.csv").states.at(0).t_ns;

@@ -16,8 +16,7 @@
 #include "estimator/run.h"
 #include "eval/evaluate.h"
 #include "io/asl_files.h"
-#include "io/config.h"
-#include "sim/simulate.h"
+#include "sim_dataset.h"
 #include "test_utils.h"
 
 namespace hvio::estimator {
@@ -32,11 +31,8 @@ class PipelineSim : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = std::make_unique<test::TempDir>();
-    const Config cfg =
-        Config::fromFile("configs/sim/vertical_takeoff.yaml", {"duration_s=12", "seed=5"});
-    const sim::SimParams params = sim::loadSimParams(cfg.root());
-    cfg.checkAllKeysUsed();
-    sim::simulate(params, dataset());
+    test::simulateReference("configs/sim/vertical_takeoff.yaml", {"duration_s=12", "seed=5"},
+                            dataset());
   }
   static void TearDownTestSuite() { tmp_.reset(); }
 

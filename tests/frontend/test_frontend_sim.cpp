@@ -11,8 +11,7 @@
 #include "frontend/feature_tracker.h"
 #include "io/asl_files.h"
 #include "io/asl_reader.h"
-#include "io/config.h"
-#include "sim/simulate.h"
+#include "sim_dataset.h"
 #include "test_utils.h"
 
 namespace hvio::frontend {
@@ -38,14 +37,12 @@ struct Errors {
 
 // 0.5 s at rest 0.5 m above the asphalt, then a climb to 2 m with a turn of 5 degrees: 2.5 s.
 Errors measure(const test::TempDir& tmp) {
-  const Config cfg = Config::fromFile(
+  const std::string dir = tmp / "asphalt";
+  test::simulateReference(
       "configs/sim/vertical_takeoff.yaml",
       {"duration_s=2.5", "seed=3", "scene=asphalt",
-       "trajectory.waypoints=[0.0, 0, 0, 0.5, 20, 0.5, 0, 0, 0.5, 20, 2.5, 0.1, 0.05, 2.0, 25]"});
-  const sim::SimParams params = sim::loadSimParams(cfg.root());
-  cfg.checkAllKeysUsed();
-  const std::string dir = tmp / "asphalt";
-  sim::simulate(params, dir);
+       "trajectory.waypoints=[0.0, 0, 0, 0.5, 20, 0.5, 0, 0, 0.5, 20, 2.5, 0.1, 0.05, 2.0, 25]"},
+      dir);
 
   AslDataset dataset(dir);
   const Calibration& calib = dataset.calibration();

@@ -19,7 +19,7 @@
 #include "init/initializer.h"
 #include "io/asl_files.h"
 #include "io/asl_reader.h"
-#include "sim/simulate.h"
+#include "sim_dataset.h"
 #include "test_utils.h"
 
 namespace hvio::init {
@@ -37,13 +37,10 @@ struct SimWindow {
 
 SimWindow buildWindow(const test::TempDir& tmp, const std::string& scenario,
                       const std::string& scene, double duration_s) {
-  const Config cfg =
-      Config::fromFile("configs/sim/" + scenario + ".yaml",
-                       {"duration_s=" + std::to_string(duration_s), "seed=3", "scene=" + scene});
-  const sim::SimParams sim_params = sim::loadSimParams(cfg.root());
-  cfg.checkAllKeysUsed();
   const std::string dir = tmp / scenario;
-  sim::simulate(sim_params, dir);
+  test::simulateReference("configs/sim/" + scenario + ".yaml",
+                          {"duration_s=" + std::to_string(duration_s), "seed=3", "scene=" + scene},
+                          dir);
 
   AslDataset dataset(dir);
   SimWindow out;

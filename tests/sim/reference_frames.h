@@ -31,7 +31,7 @@ inline std::vector<ReferenceFrame> referenceFrames() {
           {"hover_lawn", "vertical_takeoff", "lawn", 15.0}};
 }
 
-// cached: albedo through an AlbedoCache (the fast mode, render.albedo_cache_mb > 0) instead of
+// cached: albedo through an AlbedoCache (the default, render.albedo_cache_mb > 0) instead of
 // the scene's per-sample albedo the references were drawn with.
 inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached = false) {
   const sim::SimParams params = loadScenario(

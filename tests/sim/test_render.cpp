@@ -156,7 +156,7 @@ TEST(Renderer, GroundTargetCornerLandsOnItsProjection) {
     Vec2 uv;
     ASSERT_TRUE(model.project(T_w_c.inverse() * p_w, &uv));
     ASSERT_TRUE(model.isInImage(uv, 20.0));
-    // Per-sample albedo and through the cache (the fast mode).
+    // The reference renderer's per-sample albedo and the default albedo cache.
     const AlbedoCache cache(*setup.scene, 64 << 20);
     for (const AlbedoCache* albedo_cache : {static_cast<const AlbedoCache*>(nullptr), &cache}) {
       const cv::Mat1b image =
@@ -306,10 +306,15 @@ TEST(Simulate, SameSeedWritesIdenticalFilesAndAnotherSeedDoesNot) {
   EXPECT_NE(a.at("mav0/imu0/data.csv"), c.at("mav0/imu0/data.csv"));
 }
 
+// The reference renderer (no albedo cache; the cache's case is the next test).
 TEST(Simulate, ThreadCountDoesNotChangeTheOutput) {
   test::TempDir dir;
-  simulateShort(dir / "one", {"seed=2", "duration_s=0.2"});
-  simulateShort(dir / "three", {"seed=2", "duration_s=0.2", "render.threads=3"});
+  const std::vector<std::string> reference = {"seed=2", "duration_s=0.2",
+                                              "render.albedo_cache_mb=0"};
+  simulateShort(dir / "one", reference);
+  std::vector<std::string> three = reference;
+  three.push_back("render.threads=3");
+  simulateShort(dir / "three", three);
   EXPECT_TRUE(readTree(dir / "one") == readTree(dir / "three"));
 }
 
@@ -328,7 +333,7 @@ TEST(Simulate, AlbedoCacheOutputDoesNotDependOnThreadsOrEviction) {
   const auto cached = run("cached", {"render.albedo_cache_mb=256"});
   EXPECT_TRUE(cached == run("threads", {"render.albedo_cache_mb=256", "render.threads=3"}));
   EXPECT_TRUE(cached == run("small", {"render.albedo_cache_mb=1"}));
-  EXPECT_FALSE(cached == run("exact", {}));
+  EXPECT_FALSE(cached == run("exact", {"render.albedo_cache_mb=0"}));
 }
 
 TEST(Simulate, EveryScenePlaneAndLawnRenders) {
