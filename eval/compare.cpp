@@ -314,7 +314,7 @@ CompareResult runComparison(const CompareOptions& options) {
       // A stale run from an earlier comparison must not be evaluated in place of a failed one.
       fs::remove_all(row.run_dir, ec);
       std::vector<std::string> argv = {options.executable};
-      // The run logs as much as this process does: `hvio -q compare` quiets its runs too.
+      // The run gets this process's -q or -v: `hvio -q compare` quiets its runs too.
       if (spdlog::get_level() >= spdlog::level::warn) {
         argv.push_back("-q");
       } else if (spdlog::get_level() <= spdlog::level::debug) {

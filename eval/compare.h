@@ -55,10 +55,11 @@ struct CompareResult {
   PlotResult plots;
 };
 
-// Runs `<executable> run --dataset D --config C --out OUT/runs/<dataset>__<config> [--set ...]`
-// for every pair, evaluates each successful run into its run folder's eval/, then writes the
-// comparison. A failed run (non-zero exit, or an evaluation error) is a row marked failed; the
-// others are still written. Throws InputError only for bad options (no dataset, no config).
+// Runs `<executable> [-q|-v] run --dataset D --config C --out OUT/runs/<dataset>__<config>
+// [--set ...]` (-q or -v after the log level) for every pair, evaluates each successful run into
+// its run folder's eval/, then writes the comparison. A failed run (non-zero exit, or an evaluation
+// error) is a row marked failed; the others are still written. Throws InputError only for bad
+// options (no dataset, no config).
 CompareResult runComparison(const CompareOptions& options);
 
 }  // namespace hvio::eval

@@ -4,7 +4,7 @@
 # each (the full comparison also the two ablations), evaluate, and write OUT/compare.md and
 # OUT/compare.csv.
 #   scripts/compare.sh [--short | --seeds N] [--albedo-cache] [OUT]
-#     (default OUT: results/, results-short/ or results-seeds/)
+#     (default OUT: results/, results-short/ or results-seeds/; with --albedo-cache, -cache added)
 # --short is what CI runs: the two take-off scenarios cut to 12 s.
 # --seeds N: the four take-offs with seeds 1..N each (textures, noise, vibration), all four
 #   configs; compare.md's summary then says how often each config beats the baseline.
@@ -17,14 +17,23 @@ seeds=1
 renderer=(--set render.albedo_cache_mb=0)
 while [ $# -gt 0 ]; do
   case "$1" in
-    --short)
-      mode=short
-      shift
-      ;;
-    --seeds)
-      mode=seeds
-      seeds=${2:?--seeds needs a number}
-      shift 2
+    --short | --seeds)
+      if [ $mode != full ]; then
+        echo "compare.sh: --short and --seeds exclude each other and are given once" >&2
+        exit 2
+      fi
+      if [ "$1" = --short ]; then
+        mode=short
+        shift
+      else
+        mode=seeds
+        seeds=${2:-}
+        if ! [[ $seeds =~ ^[1-9][0-9]*$ ]]; then
+          echo "compare.sh: --seeds needs a positive number, not '$seeds'" >&2
+          exit 2
+        fi
+        shift 2
+      fi
       ;;
     --albedo-cache)
       renderer=()
@@ -37,11 +46,17 @@ while [ $# -gt 0 ]; do
     *) break ;;
   esac
 done
+if [ $# -gt 1 ]; then
+  echo "compare.sh: one output folder after the options, not: $*" >&2
+  exit 2
+fi
 case $mode in
   short) default_out=results-short ;;
   seeds) default_out=results-seeds ;;
   *) default_out=results ;;
 esac
+# The default renderer's datasets go beside, not over, the reference renderer's.
+[ ${#renderer[@]} -eq 0 ] && default_out+=-cache
 out=${1:-$default_out}
 hvio=./build/hvio
 [ -x "$hvio" ] || bash scripts/build.sh

@@ -1,5 +1,5 @@
-// Runs the built hvio executable (path from the HVIO_EXE compile definition) and captures its
-// exit code, stdout and stderr, for end-to-end tests of the command line.
+// Runs the built hvio executable (path from the HVIO_EXE compile definition), or a script, and
+// captures its exit code, stdout and stderr, for end-to-end tests of the command line.
 #pragma once
 
 #include <sys/wait.h>
@@ -17,16 +17,21 @@ struct CliResult {
   std::string err;
 };
 
-inline CliResult runHvio(const std::string& args) {
+// Runs a shell command line.
+inline CliResult runCommand(const std::string& command_line) {
   TempDir capture;
-  const std::string command = std::string(HVIO_EXE) + " " + args + " >" + (capture / "out") +
-                              " 2>" + (capture / "err") + " </dev/null";
+  const std::string command =
+      command_line + " >" + (capture / "out") + " 2>" + (capture / "err") + " </dev/null";
   const int status = std::system(command.c_str());
   CliResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.out = readText(capture / "out");
   result.err = readText(capture / "err");
   return result;
+}
+
+inline CliResult runHvio(const std::string& args) {
+  return runCommand(std::string(HVIO_EXE) + " " + args);
 }
 
 }  // namespace hvio::test

@@ -2,6 +2,7 @@
 // flights.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -10,18 +11,35 @@
 
 namespace hvio::test {
 
+// The scenario file's parameters with the overrides applied; every key must be known.
+inline sim::SimParams loadScenario(const std::string& path,
+                                   const std::vector<std::string>& overrides) {
+  const Config config = Config::fromFile(path, overrides);
+  sim::SimParams params = sim::loadSimParams(config.root());
+  config.checkAllKeysUsed();
+  return params;
+}
+
+enum class Renderer {
+  kReference,  // render.albedo_cache_mb=0: the scene's albedo at every sample
+  kDefault,    // what `hvio simulate` draws by default (the albedo cache)
+};
+
 // Writes the ASL dataset of the scenario file with the overrides into dir and returns its
-// parameters. The images come from the reference renderer (render.albedo_cache_mb=0), as those
-// of the README's results: these tests' bounds were set on its images. The default albedo cache
-// draws slightly less fine detail, and on three of these flights that moves a marginal case
-// across a bound (lib/sim/README.md, Albedo cache).
-inline sim::SimParams simulateReference(const std::string& scenario,
-                                        std::vector<std::string> overrides,
-                                        const std::string& dir) {
-  overrides.push_back("render.albedo_cache_mb=0");
-  const Config cfg = Config::fromFile(scenario, overrides);
-  const sim::SimParams params = sim::loadSimParams(cfg.root());
-  cfg.checkAllKeysUsed();
+// parameters. The tests that run the estimator on simulated flights use the reference renderer,
+// as the README's results do: their bounds were set on its images. With the default albedo
+// cache (slightly less fine detail) three of their cases cross a bound, each said where it is
+// asserted (lib/sim/README.md, Albedo cache).
+inline sim::SimParams simulateDataset(const std::string& scenario,
+                                      std::vector<std::string> overrides, const std::string& dir,
+                                      Renderer renderer = Renderer::kReference) {
+  for (const std::string& o : overrides) {
+    if (o.rfind("render.albedo_cache_mb=", 0) == 0) {
+      throw std::invalid_argument("the renderer is simulateDataset's argument, not " + o);
+    }
+  }
+  if (renderer == Renderer::kReference) overrides.push_back("render.albedo_cache_mb=0");
+  const sim::SimParams params = loadScenario(scenario, overrides);
   sim::simulate(params, dir);
   return params;
 }

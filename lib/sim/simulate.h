@@ -50,7 +50,7 @@ struct SimParams {
   CameraRenderParams render;
   // Memory for the albedo cache (render.albedo_cache_mb, 10^6 bytes). 0 is the reference
   // renderer: the scene's albedo at every sample, as the datasets of the results are drawn
-  // (scripts/compare.sh sets it), about 1.4-1.7 times slower.
+  // (scripts/compare.sh sets it), 1.3-2 times slower.
   double albedo_cache_mb = 256.0;
   IlluminationParams illumination;
   ImuParams imu;

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include "cli_runner.h"
 
 namespace hvio {
@@ -10,6 +14,21 @@ TEST(Cli, HelpListsEverySubcommand) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* cmd : {"simulate", "run", "eval", "compare", "demo"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+  }
+}
+
+// scripts/compare.sh rejects bad arguments before it builds, simulates or writes anything.
+TEST(CompareScript, BadArgumentsExitWithTwo) {
+  const test::TempDir tmp;
+  const std::string out = tmp / "out";
+  const std::vector<std::string> bad = {
+      "--bogus",           "--seeds",         "--seeds x",    "--seeds 0",
+      "--short --seeds 2", "--short --short", out + " extra", out + " --albedo-cache"};
+  for (const std::string& args : bad) {
+    const test::CliResult r = test::runCommand("bash scripts/compare.sh " + args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_EQ(r.err.rfind("compare.sh: ", 0), 0u) << args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
   }
 }
 

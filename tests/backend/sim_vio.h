@@ -32,7 +32,7 @@ struct SimFlight {
 // Simulates `scenario` (with overrides) into dir and runs the front end over it.
 inline SimFlight simulateFlight(const std::string& scenario,
                                 const std::vector<std::string>& overrides, const std::string& dir) {
-  const sim::SimParams params = simulateReference(scenario, overrides, dir);
+  const sim::SimParams params = simulateDataset(scenario, overrides, dir);
   SimFlight f;
   f.g_w = Vec3(0, 0, -sim::originGravityMps2(params.rtk));
   AslDataset dataset(dir);

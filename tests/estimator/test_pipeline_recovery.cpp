@@ -102,7 +102,7 @@ std::pair<int64_t, int> simulateWithBlackout(const std::string& scenario,
                                              const std::string& normal_dir,
                                              const std::string& blackout_dir, double black_start_s,
                                              double black_end_s) {
-  test::simulateReference(scenario, overrides, normal_dir);
+  test::simulateDataset(scenario, overrides, normal_dir);
   fs::copy(normal_dir, blackout_dir, fs::copy_options::recursive);
   const int64_t t0_ns =
       readStateCsv(normal_dir + "/mav0/state_groundtruth_estimate0/data.csv").states.at(0).t_ns;

@@ -16,6 +16,7 @@
 #include "estimator/run.h"
 #include "eval/evaluate.h"
 #include "io/asl_files.h"
+#include "io/asl_reader.h"
 #include "sim_dataset.h"
 #include "test_utils.h"
 
@@ -31,8 +32,8 @@ class PipelineSim : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = std::make_unique<test::TempDir>();
-    test::simulateReference("configs/sim/vertical_takeoff.yaml", {"duration_s=12", "seed=5"},
-                            dataset());
+    test::simulateDataset("configs/sim/vertical_takeoff.yaml", {"duration_s=12", "seed=5"},
+                          dataset());
   }
   static void TearDownTestSuite() { tmp_.reset(); }
 
@@ -101,10 +102,26 @@ TEST_F(PipelineSim, PaperSystemInitializesWithTheHomography) {
   // One eq. 21 value per inlier of the window's homographies.
   EXPECT_GT(init["homography_inliers"].as<int>(), 0);
   EXPECT_EQ(init["homography_indicator"].size(), init["homography_inliers"].as<size_t>());
-  // The scale is the first window camera's distance to the ground (eq. 8 with OpenCV's t / d):
-  // the body passes the 1 m start height with the camera 8 cm below it, so 0.8-1.5 m.
-  EXPECT_GT(init["scale"].as<double>(), 0.8);
-  EXPECT_LT(init["scale"].as<double>(), 1.5);
+  // The scale is the first window camera's distance to the ground (eq. 8 with OpenCV's t / d).
+  // The window starts after the body passes the 1 m start height, with the camera 8 cm below
+  // it: 0.8-1.5 m. (With the default albedo cache instead of the reference renderer,
+  // tests/sim_dataset.h, the homography initializes 9 attempts later, higher: scale 2.42 m.)
+  const double scale_m = init["scale"].as<double>();
+  EXPECT_GT(scale_m, 0.8);
+  EXPECT_LT(scale_m, 1.5);
+  // And it is that camera's true height over the flat helipad within the initializer's 5 %
+  // scale error (test_init_sim): bound 10 %.
+  const Calibration calibration = AslDataset(dataset()).calibration();
+  const int64_t t_window_ns = init["window_t_start_ns"].as<int64_t>();
+  bool found = false;
+  for (const NavState& s :
+       readStateCsv(dataset() + "/mav0/state_groundtruth_estimate0/data.csv").states) {
+    if (s.t_ns != t_window_ns) continue;
+    found = true;
+    const double height_m = (s.p_w_b + s.q_w_b * calibration.cam0.T_b_c.translation()).z();
+    EXPECT_NEAR(scale_m / height_m, 1.0, 0.1) << scale_m << " m against " << height_m << " m";
+  }
+  EXPECT_TRUE(found) << "no ground truth at the window's start";
 }
 
 TEST_F(PipelineSim, PnpBaselineHasNoScale) {

@@ -185,7 +185,10 @@ TEST(Compare, RunsLogAsMuchAsTheComparison) {
   CompareOptions o = options(dir);
   o.configs = {dir + "/good.yaml"};
   o.executable = fakeRun(dir, dir + "/fx/run");
-  const spdlog::level::level_enum level = spdlog::get_level();
+  struct RestoreLevel {
+    spdlog::level::level_enum level = spdlog::get_level();
+    ~RestoreLevel() { spdlog::set_level(level); }
+  } restore;
   std::vector<std::string> calls;
   for (const spdlog::level::level_enum l :
        {spdlog::level::info, spdlog::level::warn, spdlog::level::debug}) {
@@ -194,7 +197,6 @@ TEST(Compare, RunsLogAsMuchAsTheComparison) {
     calls.push_back(readAll(dir + "/calls.txt"));
     fs::remove(dir + "/calls.txt");
   }
-  spdlog::set_level(level);
   EXPECT_EQ(calls[0].rfind("run --dataset ", 0), 0u) << calls[0];
   EXPECT_EQ(calls[1].rfind("-q run --dataset ", 0), 0u) << calls[1];
   EXPECT_EQ(calls[2].rfind("-v run --dataset ", 0), 0u) << calls[2];

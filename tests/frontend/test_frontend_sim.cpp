@@ -36,13 +36,13 @@ struct Errors {
 };
 
 // 0.5 s at rest 0.5 m above the asphalt, then a climb to 2 m with a turn of 5 degrees: 2.5 s.
-Errors measure(const test::TempDir& tmp) {
+Errors measure(const test::TempDir& tmp, test::Renderer renderer) {
   const std::string dir = tmp / "asphalt";
-  test::simulateReference(
+  test::simulateDataset(
       "configs/sim/vertical_takeoff.yaml",
       {"duration_s=2.5", "seed=3", "scene=asphalt",
        "trajectory.waypoints=[0.0, 0, 0, 0.5, 20, 0.5, 0, 0, 0.5, 20, 2.5, 0.1, 0.05, 2.0, 25]"},
-      dir);
+      dir, renderer);
 
   AslDataset dataset(dir);
   const Calibration& calib = dataset.calibration();
@@ -76,9 +76,9 @@ Errors measure(const test::TempDir& tmp) {
   return errors;
 }
 
-TEST(FrontendOnSimulatedAsphalt, SubPixelTrackingAndStereoErrors) {
+void expectSubPixel(test::Renderer renderer) {
   const test::TempDir tmp;
-  const Errors e = measure(tmp);
+  const Errors e = measure(tmp, renderer);
   ASSERT_EQ(e.frames, 51);
   ASSERT_GT(e.tracking_px.size(), 2000u);
   ASSERT_GT(e.stereo_px.size(), 2000u);
@@ -87,10 +87,10 @@ TEST(FrontendOnSimulatedAsphalt, SubPixelTrackingAndStereoErrors) {
   const double stereo_median = percentile(e.stereo_px, 0.5);
   const double stereo_95 = percentile(e.stereo_px, 0.95);
   std::printf(
-      "asphalt, %d frames: tracking error median %.3f px, 95 %% %.3f px (%zu obs); "
+      "asphalt (%s renderer), %d frames: tracking error median %.3f px, 95 %% %.3f px (%zu obs); "
       "stereo error median %.3f px, 95 %% %.3f px (%zu matches)\n",
-      e.frames, track_median, track_95, e.tracking_px.size(), stereo_median, stereo_95,
-      e.stereo_px.size());
+      renderer == test::Renderer::kReference ? "reference" : "default", e.frames, track_median,
+      track_95, e.tracking_px.size(), stereo_median, stereo_95, e.stereo_px.size());
   // Tracking error accumulates over a feature's age (each KLT step adds ~0.1 px of a rendered,
   // noisy, motion-blurred texture) and includes the first observation's own error; RANSAC keeps
   // tracks within 1 px of an epipolar line. Median 0.5 px is the sub-pixel bound, 95 % within
@@ -100,6 +100,15 @@ TEST(FrontendOnSimulatedAsphalt, SubPixelTrackingAndStereoErrors) {
   // A stereo match is one KLT step (plus the 2 px epipolar gate): median 0.5 px, 95 % 1.5 px.
   EXPECT_LT(stereo_median, 0.5);
   EXPECT_LT(stereo_95, 1.5);
+}
+
+TEST(FrontendOnSimulatedAsphalt, SubPixelTrackingAndStereoErrors) {
+  expectSubPixel(test::Renderer::kReference);
+}
+
+// The same bounds on what `hvio simulate` draws by default.
+TEST(FrontendOnSimulatedAsphalt, SubPixelWithTheAlbedoCache) {
+  expectSubPixel(test::Renderer::kDefault);
 }
 
 }  // namespace

@@ -11,8 +11,8 @@
 #include "imu/preintegration.h"
 #include "imu/propagation.h"
 #include "imu/static_alignment.h"
-#include "io/config.h"
 #include "sim/simulate.h"
+#include "sim_dataset.h"
 
 namespace hvio::imu {
 namespace {
@@ -27,9 +27,7 @@ struct SimImu {
 };
 
 SimImu simulateImu(bool noise, double duration_s) {
-  const Config cfg = Config::fromFile("configs/sim/vertical_takeoff.yaml", {"seed=3"});
-  sim::SimParams params = sim::loadSimParams(cfg.root());
-  cfg.checkAllKeysUsed();
+  sim::SimParams params = test::loadScenario("configs/sim/vertical_takeoff.yaml", {"seed=3"});
   params.imu.noise = noise;
   const std::unique_ptr<sim::Scene> scene = sim::makeScene(params);
   const sim::Trajectory trajectory = sim::makeTrajectory(params, *scene);

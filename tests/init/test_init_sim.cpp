@@ -38,9 +38,9 @@ struct SimWindow {
 SimWindow buildWindow(const test::TempDir& tmp, const std::string& scenario,
                       const std::string& scene, double duration_s) {
   const std::string dir = tmp / scenario;
-  test::simulateReference("configs/sim/" + scenario + ".yaml",
-                          {"duration_s=" + std::to_string(duration_s), "seed=3", "scene=" + scene},
-                          dir);
+  test::simulateDataset("configs/sim/" + scenario + ".yaml",
+                        {"duration_s=" + std::to_string(duration_s), "seed=3", "scene=" + scene},
+                        dir);
 
   AslDataset dataset(dir);
   SimWindow out;
@@ -229,6 +229,9 @@ void expectAccurate(const Measured& m) {
   EXPECT_LT(m.pnp_rmse.relative_position_m, 0.25);
 }
 
+// With the default albedo cache instead of the reference renderer (tests/sim_dataset.h), both
+// initializers fail on this window: PnP (for the scale, or the poses) on 14 triangulated points
+// at keyframe 7. The helipad's apron is the paper's case of few features.
 TEST(InitOnSimulation, VerticalTakeoffHelipad) {
   expectAccurate(measure("vertical_takeoff", "helipad", 7.0));
 }

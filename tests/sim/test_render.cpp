@@ -226,19 +226,40 @@ TEST(Renderer, DefocusBlursTheGroundCloseToTheLens) {
 // is drawn: a 1-ulp change of an albedo may move a pixel across a rounding boundary, nothing
 // more. Bound: under 0.01 gray levels on average (10 times more pixels than chance rounding
 // flips would give), no pixel off by more than 1.
+void expectSameImage(const cv::Mat1b& image, const cv::Mat1b& stored, const std::string& name) {
+  ASSERT_EQ(image.size(), stored.size()) << name;
+  cv::Mat difference;
+  cv::absdiff(image, stored, difference);
+  EXPECT_LT(cv::mean(difference)[0], 0.01) << name;
+  double max_difference = 0.0;
+  cv::minMaxLoc(difference, nullptr, &max_difference);
+  EXPECT_LE(max_difference, 1.0) << name;
+}
+
 TEST(Renderer, DrawsTheReferenceFramesOfTheUnoptimisedRenderer) {
   for (const test::ReferenceFrame& frame : test::referenceFrames()) {
     const cv::Mat1b reference =
         cv::imread("tests/sim/data/reference_" + frame.name + ".png", cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(reference.empty()) << frame.name;
-    const cv::Mat1b image = test::renderReferenceFrame(frame);
-    ASSERT_EQ(image.size(), reference.size()) << frame.name;
-    cv::Mat difference;
-    cv::absdiff(image, reference, difference);
-    EXPECT_LT(cv::mean(difference)[0], 0.01) << frame.name;
-    double max_difference = 0.0;
-    cv::minMaxLoc(difference, nullptr, &max_difference);
-    EXPECT_LE(max_difference, 1.0) << frame.name;
+    expectSameImage(test::renderReferenceFrame(frame), reference, frame.name);
+  }
+}
+
+// What `hvio simulate` draws by default must not change unnoticed either: the reference frames
+// through the albedo cache against tests/sim/data/cached_<name>.png (drawn by the renderer of
+// 5a89c26), with the same bound. For an intended change of the default images: delete those
+// files, run this test once (it writes them and fails), look at them and commit them.
+TEST(Renderer, DrawsTheCachedFramesAsBefore) {
+  for (const test::ReferenceFrame& frame : test::referenceFrames()) {
+    const std::string path = "tests/sim/data/cached_" + frame.name + ".png";
+    const cv::Mat1b image = test::renderReferenceFrame(frame, true);
+    const cv::Mat1b stored = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (stored.empty()) {
+      ASSERT_TRUE(cv::imwrite(path, image)) << path;
+      ADD_FAILURE() << path << " was missing and is now written: look at it and commit it";
+      continue;
+    }
+    expectSameImage(image, stored, frame.name);
   }
 }
 
