@@ -42,6 +42,14 @@ void AslWriter::addStereoFrame(const StereoFrame& frame) {
   frame_t_ns_.push_back(frame.t_ns);
 }
 
+void AslWriter::addRootFile(const std::string& name, const std::string& text) {
+  if (name.empty() || name[0] == '.' || name.find('/') != std::string::npos) {
+    throw std::invalid_argument("not a plain file name: '" + name + "'");
+  }
+  writeFileAtomically((fs::path(staged_.path()) / name).string(),
+                      [&](std::ostream& out) { out << text; });
+}
+
 void AslWriter::finish() {
   const fs::path mav0 = fs::path(staged_.path()) / "mav0";
   for (const char* cam : {"cam0", "cam1"}) {

@@ -23,6 +23,9 @@ class AslWriter {
   void addGroundTruth(const NavState& state) { ground_truth_.push_back(state); }
   // Writes both PNGs now (images are not kept in memory).
   void addStereoFrame(const StereoFrame& frame);
+  // Writes a text file beside mav0/ now, e.g. how the data was made. std::invalid_argument
+  // unless name is a plain file name (no folder, not hidden).
+  void addRootFile(const std::string& name, const std::string& text);
 
   // Writes the CSV files and moves the folder into place.
   void finish();

@@ -1,4 +1,5 @@
 #include <filesystem>
+#include <stdexcept>
 #include <variant>
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include "dataset_fixture.h"
 #include "io/asl_files.h"
 #include "io/asl_reader.h"
+#include "io/asl_writer.h"
 
 namespace hvio {
 namespace {
@@ -182,6 +184,19 @@ TEST_F(AslDatasetTest, UnfinishedWriterLeavesNothing) {
   { AslWriter writer(tmp / "partial", data.calibration); }
   EXPECT_FALSE(std::filesystem::exists(tmp / "partial"));
   EXPECT_FALSE(test::hasSiblingLeftovers(tmp / "partial"));
+}
+
+TEST_F(AslDatasetTest, RootFilesAreWrittenBesideMav0AndOnlyThere) {
+  {
+    AslWriter writer(tmp / "notes", data.calibration);
+    writer.addRootFile("made_by.yaml", "tool: test\n");
+    for (const char* bad : {"", ".hvio-dataset", "mav0/cam0/x.yaml", "../x.yaml"}) {
+      EXPECT_THROW(writer.addRootFile(bad, "x"), std::invalid_argument) << bad;
+    }
+    writer.finish();
+  }
+  EXPECT_EQ(test::readText(tmp / "notes/made_by.yaml"), "tool: test\n");
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x.yaml"));
 }
 
 TEST(AslFiles, TumTimestampsAreExactSeconds) {
