@@ -1,6 +1,10 @@
 #include "sim/simulate.h"
 
 #include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -192,6 +196,26 @@ int64_t ratio(const ConfigSection& section, const std::string& key, int64_t peri
   return period_ns / imu_period_ns;
 }
 
+const std::vector<std::pair<std::string, SceneType>> kSceneNames = {
+    {"helipad", SceneType::kHelipad}, {"asphalt", SceneType::kAsphalt}, {"lawn", SceneType::kLawn}};
+
+// simulation.yaml beside mav0/: the settings that tell datasets of one scenario apart, under
+// their scenario keys, and the renderer (the two are not interchangeable for results).
+std::string simulationRecord(const SimParams& params, double duration_s) {
+  std::string scene;
+  for (const auto& [name, type] : kSceneNames) {
+    if (type == params.scene) scene = name;
+  }
+  std::ostringstream out;
+  out << "# written by hvio simulate (keys: lib/sim/README.md)\n"
+      << "scene: " << scene << "\nseed: " << params.seed << "\nduration_s: " << duration_s
+      << "\ncamera: {width: " << params.rig.width << ", height: " << params.rig.height
+      << "}\nscene_texture: {size: " << params.scene_params.texture_size << "}\n"
+      << "# reference: the scene's albedo at every sample; albedo_cache: the default cache\n"
+      << "renderer: " << (params.albedo_cache_mb > 0.0 ? "albedo_cache" : "reference") << "\n";
+  return out.str();
+}
+
 }  // namespace
 
 cv::Mat1b renderExposure(const CameraRenderer& renderer, const Scene& scene,
@@ -219,11 +243,7 @@ SimParams loadSimParams(const ConfigSection& root) {
   p.seed = static_cast<uint64_t>(seed);
   getNonNegative(root, "duration_s", &p.duration_s);
   getNonNegative(root, "start_time_s", &p.start_time_s);
-  root.getEnum<SceneType>("scene",
-                          {{"helipad", SceneType::kHelipad},
-                           {"asphalt", SceneType::kAsphalt},
-                           {"lawn", SceneType::kLawn}},
-                          &p.scene);
+  root.getEnum<SceneType>("scene", kSceneNames, &p.scene);
   const ConfigSection scene = root.child("scene_texture");
   scene.get("size", &p.scene_params.texture_size);
   const int size = p.scene_params.texture_size;
@@ -316,6 +336,7 @@ void simulate(const SimParams& params, const std::string& out_dir,
                num_frames, params.rig.width, params.rig.height, num_imu);
 
   AslWriter writer(out_dir, calib);
+  writer.addRootFile("simulation.yaml", simulationRecord(params, duration_s));
   size_t frames_done = 0;
   for (int64_t k = 0; k < num_imu; ++k) {
     const int64_t t_ns = t0_ns + k * imu_period_ns;

@@ -319,7 +319,14 @@ TEST(Simulate, SameSeedWritesIdenticalFilesAndAnotherSeedDoesNot) {
   simulateShort(dir / "b", {"seed=5", "duration_s=3.3"});
   simulateShort(dir / "c", {"seed=6", "duration_s=3.3"});
   const auto a = readTree(dir / "a"), b = readTree(dir / "b"), c = readTree(dir / "c");
-  EXPECT_EQ(a.size(), 2u * 67u + 10u);  // 67 frames per camera, 5 csv, 4 sensor.yaml, marker
+  // 67 frames per camera, 5 csv, 4 sensor.yaml, simulation.yaml, marker
+  EXPECT_EQ(a.size(), 2u * 67u + 11u);
+  EXPECT_EQ(a.at("simulation.yaml"),
+            "# written by hvio simulate (keys: lib/sim/README.md)\n"
+            "scene: helipad\nseed: 5\nduration_s: 3.3\ncamera: {width: 80, height: 50}\n"
+            "scene_texture: {size: 256}\n"
+            "# reference: the scene's albedo at every sample; albedo_cache: the default cache\n"
+            "renderer: albedo_cache\n");
   EXPECT_TRUE(a == b);
   const std::string last = "mav0/cam0/data/" + std::to_string(1600000003300000000ll) + ".png";
   ASSERT_TRUE(a.count(last) && c.count(last));
@@ -351,10 +358,16 @@ TEST(Simulate, AlbedoCacheOutputDoesNotDependOnThreadsOrEviction) {
     simulateShort(dir / name, extra);
     return readTree(dir / name);
   };
-  const auto cached = run("cached", {"render.albedo_cache_mb=256"});
+  auto cached = run("cached", {"render.albedo_cache_mb=256"});
   EXPECT_TRUE(cached == run("threads", {"render.albedo_cache_mb=256", "render.threads=3"}));
   EXPECT_TRUE(cached == run("small", {"render.albedo_cache_mb=1"}));
-  EXPECT_FALSE(cached == run("exact", {"render.albedo_cache_mb=0"}));
+  auto exact = run("exact", {"render.albedo_cache_mb=0"});
+  // The dataset says which renderer drew it; the images differ too.
+  EXPECT_NE(cached["simulation.yaml"].find("\nrenderer: albedo_cache\n"), std::string::npos);
+  EXPECT_NE(exact["simulation.yaml"].find("\nrenderer: reference\n"), std::string::npos);
+  cached.erase("simulation.yaml");
+  exact.erase("simulation.yaml");
+  EXPECT_FALSE(cached == exact);
 }
 
 TEST(Simulate, EveryScenePlaneAndLawnRenders) {
