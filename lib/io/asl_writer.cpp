@@ -43,7 +43,8 @@ void AslWriter::addStereoFrame(const StereoFrame& frame) {
 }
 
 void AslWriter::addRootFile(const std::string& name, const std::string& text) {
-  if (name.empty() || name[0] == '.' || name.find('/') != std::string::npos) {
+  if (name.empty() || name[0] == '.' || name == "mav0" ||
+      name.find_first_of(std::string("/\0", 2)) != std::string::npos) {
     throw std::invalid_argument("not a plain file name: '" + name + "'");
   }
   writeFileAtomically((fs::path(staged_.path()) / name).string(),

@@ -24,7 +24,7 @@ class AslWriter {
   // Writes both PNGs now (images are not kept in memory).
   void addStereoFrame(const StereoFrame& frame);
   // Writes a text file beside mav0/ now, e.g. how the data was made. std::invalid_argument
-  // unless name is a plain file name (no folder, not hidden).
+  // unless name is a plain file name (no folder, not hidden, not mav0).
   void addRootFile(const std::string& name, const std::string& text);
 
   // Writes the CSV files and moves the folder into place.

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
 #include "core/time.h"
@@ -208,7 +209,8 @@ std::string simulationRecord(const SimParams& params, double duration_s) {
   }
   std::ostringstream out;
   out << "# written by hvio simulate (keys: lib/sim/README.md)\n"
-      << "scene: " << scene << "\nseed: " << params.seed << "\nduration_s: " << duration_s
+      << "scene: " << scene << "\nseed: " << params.seed
+      << "\nduration_s: " << fmt::format("{}", duration_s)  // shortest exact form
       << "\ncamera: {width: " << params.rig.width << ", height: " << params.rig.height
       << "}\nscene_texture: {size: " << params.scene_params.texture_size << "}\n"
       << "# reference: the scene's albedo at every sample; albedo_cache: the default cache\n"

@@ -21,11 +21,12 @@ TEST(Cli, HelpListsEverySubcommand) {
 TEST(CompareScript, BadArgumentsExitWithTwo) {
   const test::TempDir tmp;
   const std::string out = tmp / "out";
-  const std::vector<std::string> bad = {
-      "--bogus",           "--seeds",         "--seeds x",    "--seeds 0",
-      "--short --seeds 2", "--short --short", out + " extra", out + " --albedo-cache"};
+  // Each case ends in `out`, so that a wrongly accepted one cannot write into the checkout.
+  const std::vector<std::string> bad = {"--bogus",           "--seeds",           "--seeds x",
+                                        "--seeds 0",         "--short --seeds 2", "--short --short",
+                                        "--seeds 2 --short", "--albedo-cache x"};
   for (const std::string& args : bad) {
-    const test::CliResult r = test::runCommand("bash scripts/compare.sh " + args);
+    const test::CliResult r = test::runCommand("bash scripts/compare.sh " + args + " " + out);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err.rfind("compare.sh: ", 0), 0u) << args << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;

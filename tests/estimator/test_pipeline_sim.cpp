@@ -109,8 +109,8 @@ TEST_F(PipelineSim, PaperSystemInitializesWithTheHomography) {
   const double scale_m = init["scale"].as<double>();
   EXPECT_GT(scale_m, 0.8);
   EXPECT_LT(scale_m, 1.5);
-  // And it is that camera's true height over the flat helipad within the initializer's 5 %
-  // scale error (test_init_sim): bound 10 %.
+  // And it is that camera's true height over the flat helipad (measured: 1.117 against
+  // 1.131 m). Bound 10 %: twice the < 5 % scale error behind test_init_sim's position bounds.
   const Calibration calibration = AslDataset(dataset()).calibration();
   const int64_t t_window_ns = init["window_t_start_ns"].as<int64_t>();
   bool found = false;

@@ -190,7 +190,9 @@ TEST_F(AslDatasetTest, RootFilesAreWrittenBesideMav0AndOnlyThere) {
   {
     AslWriter writer(tmp / "notes", data.calibration);
     writer.addRootFile("made_by.yaml", "tool: test\n");
-    for (const char* bad : {"", ".hvio-dataset", "mav0/cam0/x.yaml", "../x.yaml"}) {
+    for (const std::string& bad :
+         {std::string(), std::string(".hvio-dataset"), std::string("mav0"),
+          std::string("mav0/cam0/x.yaml"), std::string("../x.yaml"), std::string("a\0b", 3)}) {
       EXPECT_THROW(writer.addRootFile(bad, "x"), std::invalid_argument) << bad;
     }
     writer.finish();

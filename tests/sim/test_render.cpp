@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -247,18 +248,21 @@ TEST(Renderer, DrawsTheReferenceFramesOfTheUnoptimisedRenderer) {
 
 // What `hvio simulate` draws by default must not change unnoticed either: the reference frames
 // through the albedo cache against tests/sim/data/cached_<name>.png (drawn by the renderer of
-// 5a89c26), with the same bound. For an intended change of the default images: delete those
-// files, run this test once (it writes them and fails), look at them and commit them.
+// 5a89c26), with the same bound. For an intended change of the default images, run it once
+// with HVIO_UPDATE_GOLDEN=1 in the environment: it writes the files (and fails); look at them
+// and commit them.
 TEST(Renderer, DrawsTheCachedFramesAsBefore) {
+  const bool update = std::getenv("HVIO_UPDATE_GOLDEN") != nullptr;
   for (const test::ReferenceFrame& frame : test::referenceFrames()) {
     const std::string path = "tests/sim/data/cached_" + frame.name + ".png";
     const cv::Mat1b image = test::renderReferenceFrame(frame, true);
-    const cv::Mat1b stored = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (stored.empty()) {
+    if (update) {
       ASSERT_TRUE(cv::imwrite(path, image)) << path;
-      ADD_FAILURE() << path << " was missing and is now written: look at it and commit it";
+      ADD_FAILURE() << path << " written (HVIO_UPDATE_GOLDEN): look at it and commit it";
       continue;
     }
+    const cv::Mat1b stored = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(stored.empty()) << path << " is missing (HVIO_UPDATE_GOLDEN=1 writes it)";
     expectSameImage(image, stored, frame.name);
   }
 }
