@@ -22,8 +22,9 @@ struct Setup {
   SimParams params;
   hvio::Calibration calib;
   std::unique_ptr<Scene> scene;
-  explicit Setup(SceneType type) {
+  explicit Setup(SceneType type, ReliefIntersection lawn = ReliefIntersection::kMarch) {
     params.scene = type;
+    params.scene_params.lawn_intersection = lawn;
     calib = makeCalibration(params);
     scene = makeScene(params);
   }
@@ -89,10 +90,11 @@ void renderLawnHover5mCached(benchmark::State& state) {
 
 // The lawn's ray march alone (about half of a lawn frame): every pixel ray of cam0 hovering
 // at 6 m, where the 60 s vertical take-off spends most of its time. by_row: the rays of each
-// image row in one Scene::intersectAll, as the renderer casts them (four at a time with
-// AVX2); else one Scene::intersect per ray.
-void lawnIntersect(benchmark::State& state, bool by_row) {
-  const Setup setup(SceneType::kLawn);
+// image row in one Scene::intersectAll, as the renderer casts them (the march four at a time
+// with AVX2); else one Scene::intersect per ray. `lawn`: the march or the exact intersection.
+void lawnIntersect(benchmark::State& state, bool by_row,
+                   ReliefIntersection lawn = ReliefIntersection::kMarch) {
+  const Setup setup(SceneType::kLawn, lawn);
   const hvio::CameraModel& model = setup.calib.cam0.model;
   std::vector<Vec3> d_c;
   for (int v = 0; v < model.height(); ++v) {
@@ -126,16 +128,23 @@ void lawnIntersect(benchmark::State& state, bool by_row) {
 }
 void lawnIntersectHover6m(benchmark::State& state) { lawnIntersect(state, false); }
 void lawnIntersectRowsHover6m(benchmark::State& state) { lawnIntersect(state, true); }
+void lawnIntersectExactRowsHover6m(benchmark::State& state) {
+  lawnIntersect(state, true, ReliefIntersection::kExact);
+}
 
-// How far the lawn's march (steps of one to two texels) lands behind the first crossing of the
-// heightfield it samples, on the lawn's relief (seed 1): every 4th pixel ray of cam0 hovering at
-// range(0) cm, against a march in 0.1 mm steps refined by bisection on the same mip level.
-// Counters: the fraction of rays more than 1 cm long and the 90th and 99th percentiles, in metres.
+// How far the lawn's march (steps of one to two texels; range(1) = 0) or its exact intersection
+// (range(1) = 1) lands from the first crossing of the heightfield it samples, on the lawn's
+// relief (seed 1): every 4th pixel ray of cam0 hovering at range(0) cm, against a march in
+// 0.1 mm steps refined by bisection on the same mip level (which itself steps over crossings
+// thinner than 0.1 mm). Counters: the fraction of rays more than 1 cm off and the 90th and
+// 99th percentiles, in metres.
 void lawnMarchMisses(benchmark::State& state) {
   const Setup setup(SceneType::kLawn);
   const double height_m = 0.01 * static_cast<double>(state.range(0));
   const MipTexture texture = lawnRelief(2048, 1);
-  const Heightfield field(texture, kLawnMaxHeightM);
+  const Heightfield field(
+      texture, kLawnMaxHeightM,
+      state.range(1) == 1 ? ReliefIntersection::kExact : ReliefIntersection::kMarch);
   const hvio::CameraModel& model = setup.calib.cam0.model;
   const double pixel_angle = 2.0 * std::atan(0.5 * model.width() / model.fu()) / model.width();
   const SE3 T_w_c = SE3(hvio::Quat::Identity(), Vec3(0.3, 0.2, height_m)) * setup.calib.cam0.T_b_c;
@@ -199,11 +208,9 @@ BENCHMARK(renderLawnRestCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderLawnHover5mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectRowsHover6m)->Unit(benchmark::kMillisecond);
+BENCHMARK(lawnIntersectExactRowsHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnMarchMisses)
-    ->Arg(35)
-    ->Arg(100)
-    ->Arg(200)
-    ->Arg(600)
+    ->ArgsProduct({{35, 100, 200, 600}, {0, 1}})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(pngEncode)->Unit(benchmark::kMillisecond);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -114,11 +116,12 @@ HVIO_SIM_AVX2_TARGET void marchFourRays(const MipTexture& heights,
 
 }  // namespace
 
-Heightfield::Heightfield(MipTexture heights, double max_height_m)
-    : heights_(std::move(heights)), max_height_m_(max_height_m), four_lanes_(false) {
+Heightfield::Heightfield(MipTexture heights, double max_height_m, ReliefIntersection mode)
+    : heights_(std::move(heights)), max_height_m_(max_height_m), mode_(mode), four_lanes_(false) {
   if (heights_.levelCount() == 0) throw std::invalid_argument("heightfield without heights");
 #ifdef HVIO_SIM_AVX2
-  four_lanes_ = avx2::cpuHasAvx2() && avx2::gathersReach(heights_);
+  four_lanes_ =
+      mode_ == ReliefIntersection::kMarch && avx2::cpuHasAvx2() && avx2::gathersReach(heights_);
 #endif
 }
 
@@ -172,11 +175,81 @@ double Heightfield::march(const March& march, const Vec3& o_w, const Vec3& d_w) 
   return march.t_bottom;
 }
 
+double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec3& d_w) const {
+  // In the level's cell coordinates (texel centres at integers, sim/texture.h) the ray's ground
+  // track is (x0 + t dx, y0 + t dy); a digital differential analyser visits the cells it
+  // crosses in order. Over a cell with corner heights h00, h10, h01, h11 the surface is
+  // h00 + a A + b B + a b C at the fractions (a, b), so the ray's height above it is a
+  // quadratic in the range, whose first root in the cell is the hit.
+  const MipTexture::Placement place = heights_.placement();
+  const MipTexture::LevelTexels level = heights_.levelTexels(march.level);
+  const double per_m = place.inv_texel_m * level.scale;
+  const double x0 =
+      ((place.cos * o_w.x() + place.sin * o_w.y()) * place.inv_texel_m + place.offset_u) *
+          level.scale -
+      0.5;
+  const double y0 =
+      ((-place.sin * o_w.x() + place.cos * o_w.y()) * place.inv_texel_m + place.offset_v) *
+          level.scale -
+      0.5;
+  const double dx = (place.cos * d_w.x() + place.sin * d_w.y()) * per_m;
+  const double dy = (-place.sin * d_w.x() + place.cos * d_w.y()) * per_m;
+  const double inf = std::numeric_limits<double>::infinity();
+  int64_t ix = detail::floorToInt(x0 + march.t_top * dx);
+  int64_t iy = detail::floorToInt(y0 + march.t_top * dy);
+  // Ranges at which the track enters the next column and the next row of cells.
+  double t_next_x = dx != 0.0 ? (static_cast<double>(ix + (dx > 0.0)) - x0) / dx : inf;
+  double t_next_y = dy != 0.0 ? (static_cast<double>(iy + (dy > 0.0)) - y0) / dy : inf;
+  const double t_cell_x = dx != 0.0 ? std::abs(1.0 / dx) : inf;
+  const double t_cell_y = dy != 0.0 ? std::abs(1.0 / dy) : inf;
+  for (double t_in = march.t_top;;) {
+    const double t_out = std::min({t_next_x, t_next_y, march.t_bottom});
+    const int c0 = static_cast<int>(ix & level.mask), r0 = static_cast<int>(iy & level.mask);
+    const float* row0 = level.texels + static_cast<ptrdiff_t>(r0) * level.row_stride;
+    const float* row1 =
+        level.texels + static_cast<ptrdiff_t>((r0 + 1) & level.mask) * level.row_stride;
+    const int c1 = (c0 + 1) & level.mask;
+    const double h00 = row0[c0], h10 = row0[c1], h01 = row1[c0], h11 = row1[c1];
+    // The ray descends: above the highest corner where it leaves the cell, it misses it.
+    if (o_w.z() + t_out * d_w.z() <= std::max({h00, h10, h01, h11})) {
+      const double a = x0 + t_in * dx - static_cast<double>(ix);
+      const double b = y0 + t_in * dy - static_cast<double>(iy);
+      const double ha = h10 - h00, hb = h01 - h00, hab = h11 - h10 - h01 + h00;
+      // gap(s) = g0 + g1 s + g2 s^2 at range t_in + s.
+      const double g0 = o_w.z() + t_in * d_w.z() - (h00 + a * ha + b * hb + a * b * hab);
+      if (g0 <= 0.0) return t_in;
+      const double g1 = d_w.z() - (dx * ha + dy * hb + (a * dy + b * dx) * hab);
+      const double g2 = -dx * dy * hab;
+      const double length = t_out - t_in;
+      double s = inf;
+      if (std::abs(g2) * length <= 1e-12 * std::abs(g1)) {
+        if (g1 < 0.0) s = -g0 / g1;
+      } else if (const double disc = g1 * g1 - 4.0 * g2 * g0; disc >= 0.0) {
+        // Both roots without cancellation; g0 > 0 keeps q away from 0.
+        const double q = -0.5 * (g1 + std::copysign(std::sqrt(disc), g1));
+        for (const double root : {q / g2, g0 / q}) {
+          if (root >= 0.0 && root < s) s = root;
+        }
+      }
+      if (s <= length) return std::min(t_in + s, t_out);
+    }
+    if (t_out >= march.t_bottom) return march.t_bottom;
+    t_in = t_out;
+    if (t_next_x < t_next_y) {
+      ix += dx > 0.0 ? 1 : -1;
+      t_next_x += t_cell_x;
+    } else {
+      iy += dy > 0.0 ? 1 : -1;
+      t_next_y += t_cell_y;
+    }
+  }
+}
+
 bool Heightfield::intersect(const Vec3& o_w, const Vec3& d_w, double footprint_per_m,
                             double* t) const {
   March m{};
   if (!plan(o_w, d_w, footprint_per_m, &m)) return false;
-  *t = march(m, o_w, d_w);
+  *t = mode_ == ReliefIntersection::kExact ? firstCrossing(m, o_w, d_w) : march(m, o_w, d_w);
   return true;
 }
 

@@ -1,6 +1,7 @@
 // Geometry of a heightfield ground: heights 0 <= z <= max_height_m from a mip-mapped periodic
-// texture, intersected by marching each ray through that slab at a level of detail set by
-// the pixel footprint, then refining the bracketed hit by regula falsi.
+// texture, the bilinear surface of the mip level the pixel footprint sets. A ray meets it by
+// marching through that slab and refining the bracketed hit by regula falsi (fast, but it
+// steps over blades narrower than a step), or exactly, cell by cell.
 #pragma once
 
 #include <cstddef>
@@ -10,10 +11,17 @@
 
 namespace hvio::sim {
 
+// How a ray meets the surface: kMarch, steps of one to two texels then regula falsi (4-13 %
+// of a hovering camera's rays land more than 1 cm behind the first crossing, lib/sim/README.md,
+// Speed); kExact, the first crossing of the ray with the bilinear patch of each texel cell it
+// passes over, in order (a quadratic per cell).
+enum class ReliefIntersection { kMarch, kExact };
+
 class Heightfield {
  public:
   // Throws std::invalid_argument if `heights` has no texels.
-  Heightfield(MipTexture heights, double max_height_m);
+  Heightfield(MipTexture heights, double max_height_m,
+              ReliefIntersection mode = ReliefIntersection::kMarch);
 
   // First intersection of the ray o + t d (d unit, pointing down); false if the ray points up
   // or starts below the ground. footprint_per_m: pixel footprint per metre of range.
@@ -28,12 +36,13 @@ class Heightfield {
   float height(double x_m, double y_m, double log2_footprint_m) const {
     return heights_.sampleLog2(x_m, y_m, log2_footprint_m);
   }
-  // An x86-64 build by GCC or Clang on a CPU with AVX2, and heights whose texel indices fit
-  // the gathers' int32.
+  // kMarch on an x86-64 build by GCC or Clang on a CPU with AVX2, and heights whose texel
+  // indices fit the gathers' int32.
   bool marchesFourRaysAtOnce() const { return four_lanes_; }
 
   // One ray's march: the heights of mip level `level` sampled at t_top + i dt for
-  // i = 0..steps (dt = (t_bottom - t_top) / steps; the ray meets z = 0 at t_bottom).
+  // i = 0..steps (dt = (t_bottom - t_top) / steps; the ray meets z = 0 at t_bottom). kExact
+  // reads the same level between t_top and t_bottom.
   struct March {
     double t_top, t_bottom, dt;
     int steps, level;
@@ -43,9 +52,11 @@ class Heightfield {
 
  private:
   double march(const March& march, const Vec3& o_w, const Vec3& d_w) const;
+  double firstCrossing(const March& march, const Vec3& o_w, const Vec3& d_w) const;
 
   MipTexture heights_;
   double max_height_m_;
+  ReliefIntersection mode_;
   bool four_lanes_;
 };
 

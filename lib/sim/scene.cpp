@@ -138,7 +138,7 @@ class LawnScene : public Scene {
  public:
   LawnScene(const SceneParams& params, uint64_t seed)
       : layers_(params, seed, 2.0, 48.0),
-        relief_(lawnRelief(params.texture_size, seed), kLawnMaxHeightM) {}
+        relief_(lawnRelief(params.texture_size, seed), kLawnMaxHeightM, params.lawn_intersection) {}
 
   bool intersect(const Vec3& o_w, const Vec3& d_w, double footprint_per_m,
                  double* t) const override {

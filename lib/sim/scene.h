@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "sim/heightfield.h"
 #include "sim/texture.h"
 
 namespace hvio::sim {
@@ -31,6 +32,9 @@ struct GroundTarget {
 
 struct SceneParams {
   int texture_size = 2048;  // texels per side of each texture layer (power of two)
+  // How rays meet the lawn's relief (lawn.intersection): the march draws the results'
+  // datasets; exact has no misses and costs more (lib/sim/README.md, Speed).
+  ReliefIntersection lawn_intersection = ReliefIntersection::kMarch;
 };
 
 class Scene {

@@ -199,21 +199,31 @@ int64_t ratio(const ConfigSection& section, const std::string& key, int64_t peri
 
 const std::vector<std::pair<std::string, SceneType>> kSceneNames = {
     {"helipad", SceneType::kHelipad}, {"asphalt", SceneType::kAsphalt}, {"lawn", SceneType::kLawn}};
+const std::vector<std::pair<std::string, ReliefIntersection>> kIntersectionNames = {
+    {"march", ReliefIntersection::kMarch}, {"exact", ReliefIntersection::kExact}};
+
+template <typename E>
+std::string nameOf(const std::vector<std::pair<std::string, E>>& names, E value) {
+  for (const auto& [name, v] : names) {
+    if (v == value) return name;
+  }
+  return {};
+}
 
 // simulation.yaml beside mav0/: the settings that tell datasets of one scenario apart, under
 // their scenario keys, and the renderer (the two are not interchangeable for results).
 std::string simulationRecord(const SimParams& params, double duration_s) {
-  std::string scene;
-  for (const auto& [name, type] : kSceneNames) {
-    if (type == params.scene) scene = name;
-  }
   std::ostringstream out;
   out << "# written by hvio simulate (keys: lib/sim/README.md)\n"
-      << "scene: " << scene << "\nseed: " << params.seed
+      << "scene: " << nameOf(kSceneNames, params.scene) << "\nseed: " << params.seed
       << "\nduration_s: " << fmt::format("{}", duration_s)  // shortest exact form
       << "\ncamera: {width: " << params.rig.width << ", height: " << params.rig.height
-      << "}\nscene_texture: {size: " << params.scene_params.texture_size << "}\n"
-      << "# reference: the scene's albedo at every sample; albedo_cache: the default cache\n"
+      << "}\nscene_texture: {size: " << params.scene_params.texture_size << "}\n";
+  if (params.scene == SceneType::kLawn) {
+    out << "lawn: {intersection: "
+        << nameOf(kIntersectionNames, params.scene_params.lawn_intersection) << "}\n";
+  }
+  out << "# reference: the scene's albedo at every sample; albedo_cache: the default cache\n"
       << "renderer: " << (params.albedo_cache_mb > 0.0 ? "albedo_cache" : "reference") << "\n";
   return out.str();
 }
@@ -252,6 +262,8 @@ SimParams loadSimParams(const ConfigSection& root) {
   if (size < 64 || size > 8192 || (size & (size - 1)) != 0) {
     throw scene.error("size", "must be a power of two in [64, 8192]");
   }
+  root.child("lawn").getEnum<ReliefIntersection>("intersection", kIntersectionNames,
+                                                 &p.scene_params.lawn_intersection);
   const ConfigSection trajectory = root.child("trajectory");
   p.waypoints = loadWaypoints(trajectory, p.waypoints);
   loadVibration(trajectory.child("vibration"), &p.vibration);

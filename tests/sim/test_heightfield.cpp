@@ -106,6 +106,76 @@ TEST(Heightfield, RowsOfRaysMeetTheGroundWhereEachRayDoes) {
   }
 }
 
+TEST(Heightfield, ExactIntersectionIsTheFirstCrossing) {
+  // Against the level's bilinear surface sampled every 50 um along each ray: the exact range
+  // is on the surface and no sample before it is below it. The march, on the same rays, lands
+  // more than 1 cm behind it on part of the lawn's rays: the blades it steps over.
+  std::mt19937_64 rng(11);
+  const std::vector<MipTexture> all_reliefs = reliefs();
+  for (const MipTexture& heights : all_reliefs) {
+    const bool lawn = &heights == &all_reliefs.front();
+    const Heightfield exact(heights, kMaxHeightM, ReliefIntersection::kExact);
+    const Heightfield marched(heights, kMaxHeightM);
+    EXPECT_FALSE(exact.marchesFourRaysAtOnce());
+    size_t rays = 0, on_surface = 0, at_top = 0, at_bottom = 0, march_behind = 0;
+    for (const double height_m : {0.05, 0.35, 1.0, 6.0}) {
+      for (int row = 0; row < 4; ++row) {
+        std::uniform_real_distribution<double> xy(-50.0, 50.0);
+        const Vec3 o_w(xy(rng), xy(rng), height_m);
+        const size_t n = 161;
+        const std::vector<Vec3> d_w = fanOfRays(&rng, n);
+        const std::vector<double> footprint_per_m(n, row % 2 == 0 ? 0.0 : 2e-3);
+        std::vector<double> t_row(n);
+        exact.intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t_row.data());
+        for (size_t i = 0; i < n; ++i) {
+          Heightfield::March march{};
+          double t = -1.0;
+          if (!exact.intersect(o_w, d_w[i], footprint_per_m[i], &t)) {
+            EXPECT_LT(t_row[i], 0.0);
+            continue;
+          }
+          EXPECT_TRUE(sameBits(t_row[i], t)) << "ray " << i;
+          ASSERT_TRUE(exact.plan(o_w, d_w[i], footprint_per_m[i], &march));
+          const auto gap = [&](double tt) {
+            const Vec3 p = o_w + tt * d_w[i];
+            return p.z() - heights.sampleLevel(march.level, p.x(), p.y());
+          };
+          ++rays;
+          ASSERT_GE(t, march.t_top);
+          ASSERT_LE(t, march.t_bottom);
+          if (t > march.t_top && t < march.t_bottom) {
+            EXPECT_NEAR(gap(t), 0.0, 1e-6) << "ray " << i << " at " << height_m << " m";
+            ++on_surface;
+          }
+          at_top += t == march.t_top;
+          at_bottom += t == march.t_bottom;
+          double first_below = march.t_bottom;
+          for (double tt = march.t_top; tt < t - 1e-6; tt += 5e-5) {
+            if (gap(tt) < -1e-6) {
+              first_below = tt;
+              break;
+            }
+          }
+          EXPECT_GE(first_below, t - 1e-6) << "ray " << i << " at " << height_m << " m";
+          double t_march = 0.0;
+          marched.intersect(o_w, d_w[i], footprint_per_m[i], &t_march);
+          march_behind += t_march > t + 0.01;
+        }
+      }
+    }
+    EXPECT_EQ(rays, 4u * 4 * (161 - 2));
+    if (lawn) {
+      // All but the rays from 0.05 m, which start inside the grass (range t_top = 0).
+      EXPECT_GT(on_surface, rays * 7 / 10);
+      EXPECT_GT(march_behind, rays / 50);
+    } else {
+      // The squares: rays that meet the slab's top on a high square or reach the bare ground.
+      EXPECT_GT(at_top, rays / 20);
+      EXPECT_GT(at_bottom, rays / 20);
+    }
+  }
+}
+
 TEST(Heightfield, NeedsHeights) {
   EXPECT_THROW(Heightfield(MipTexture(), kMaxHeightM), std::invalid_argument);
 }

@@ -80,6 +80,7 @@ TEST(SimParams, InvalidValuesNameTheirKey) {
            {"render.albedo_cache_mb=-1", "render.albedo_cache_mb"},
            {"render.albedo_cache_mb=1e9", "render.albedo_cache_mb"},
            {"scene_texture.size=1000", "scene_texture.size"},
+           {"lawn.intersection=bisection", "lawn.intersection"},
            {"trajectory.waypoints=[0, 0, 0, 1]", "trajectory.waypoints"},
            {"trajectory.waypoints=[0, 0, 0, 1, 0, 0, 0, 0, 2, 0]", "trajectory.waypoints"},
            {"trajectory.waypoints=[1, 0, 0, 1, 0, 2, 0, 0, 2, 0]", "trajectory.waypoints"},

@@ -382,5 +382,23 @@ TEST(Simulate, EveryScenePlaneAndLawnRenders) {
   }
 }
 
+// The lawn's exact intersection draws other images than its march, and the dataset says which
+// drew it.
+TEST(Simulate, LawnIntersectionIsRecordedAndChangesTheImages) {
+  test::TempDir dir;
+  auto run = [&](const std::string& intersection) {
+    simulateShort(dir / intersection,
+                  {"scene=lawn", "duration_s=0.1", "lawn.intersection=" + intersection});
+    return readTree(dir / intersection);
+  };
+  auto march = run("march"), exact = run("exact");
+  EXPECT_NE(march["simulation.yaml"].find("\nlawn: {intersection: march}\n"), std::string::npos);
+  EXPECT_NE(exact["simulation.yaml"].find("\nlawn: {intersection: exact}\n"), std::string::npos);
+  const std::string image = "mav0/cam0/data/1600000000000000000.png";
+  ASSERT_TRUE(march.count(image) && exact.count(image));
+  EXPECT_NE(march[image], exact[image]);
+  EXPECT_EQ(march["mav0/imu0/data.csv"], exact["mav0/imu0/data.csv"]);
+}
+
 }  // namespace
 }  // namespace hvio::sim
