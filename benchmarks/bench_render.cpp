@@ -137,8 +137,9 @@ void lawnIntersectExactRowsHover6m(benchmark::State& state) {
 // relief (seed 1): every 4th pixel ray of cam0 hovering at range(0) cm, against a march in
 // 0.1 mm steps refined by bisection on the same mip level (which itself steps over crossings
 // thinner than 0.1 mm). Counters: the fraction of rays more than 1 cm off and the 90th and
-// 99th percentiles, in metres.
-void lawnMarchMisses(benchmark::State& state) {
+// 99th percentiles, in metres; behind_1cm, the fraction more than 1 cm behind the reference
+// (what stepping over a blade does; the rest are crossings the reference steps over).
+void lawnIntersectionMisses(benchmark::State& state) {
   const Setup setup(SceneType::kLawn);
   const double height_m = 0.01 * static_cast<double>(state.range(0));
   const MipTexture texture = lawnRelief(2048, 1);
@@ -150,8 +151,10 @@ void lawnMarchMisses(benchmark::State& state) {
   const SE3 T_w_c = SE3(hvio::Quat::Identity(), Vec3(0.3, 0.2, height_m)) * setup.calib.cam0.T_b_c;
   const Vec3& o = T_w_c.translation();
   std::vector<double> error_m;
+  size_t behind_1cm = 0;
   for (auto _ : state) {
     error_m.clear();
+    behind_1cm = 0;
     for (int v = 0; v < model.height(); v += 4) {
       for (int u = 0; u < model.width(); u += 4) {
         const Vec3 d = T_w_c.quat() * model.unproject(hvio::Vec2(u, v)).normalized();
@@ -170,7 +173,9 @@ void lawnMarchMisses(benchmark::State& state) {
           const double mid = 0.5 * (lo + hi);
           (gap(mid) > 0.0 ? lo : hi) = mid;
         }
-        error_m.push_back(std::abs(t - std::min(hi, march.t_bottom)));
+        const double behind_m = t - std::min(hi, march.t_bottom);
+        behind_1cm += behind_m > 0.01;
+        error_m.push_back(std::abs(behind_m));
       }
     }
   }
@@ -179,6 +184,7 @@ void lawnMarchMisses(benchmark::State& state) {
   const auto over_1cm =
       std::count_if(error_m.begin(), error_m.end(), [](double e) { return e > 0.01; });
   state.counters["over_1cm"] = static_cast<double>(over_1cm) / static_cast<double>(n);
+  state.counters["behind_1cm"] = static_cast<double>(behind_1cm) / static_cast<double>(n);
   state.counters["p90_m"] = error_m[n * 9 / 10];
   state.counters["p99_m"] = error_m[n * 99 / 100];
 }
@@ -209,7 +215,7 @@ BENCHMARK(renderLawnHover5mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectRowsHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectExactRowsHover6m)->Unit(benchmark::kMillisecond);
-BENCHMARK(lawnMarchMisses)
+BENCHMARK(lawnIntersectionMisses)
     ->ArgsProduct({{35, 100, 200, 600}, {0, 1}})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);

@@ -80,13 +80,19 @@ class ConfigSection {
   std::shared_ptr<Config::State> state_;
 };
 
+// The spelling of value in a getEnum table; empty if it has none.
+template <typename E>
+std::string enumName(const std::vector<std::pair<std::string, E>>& names, E value) {
+  for (const auto& [name, v] : names) {
+    if (v == value) return name;
+  }
+  return {};
+}
+
 template <typename E>
 void ConfigSection::getEnum(const std::string& key,
                             const std::vector<std::pair<std::string, E>>& names, E* value) const {
-  std::string text;
-  for (const auto& [name, v] : names) {
-    if (v == *value) text = name;
-  }
+  std::string text = enumName(names, *value);
   get(key, &text);
   std::string accepted;
   for (const auto& [name, v] : names) {

@@ -179,8 +179,10 @@ double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec
   // In the level's cell coordinates (texel centres at integers, sim/texture.h) the ray's ground
   // track is (x0 + t dx, y0 + t dy); a digital differential analyser visits the cells it
   // crosses in order. Over a cell with corner heights h00, h10, h01, h11 the surface is
-  // h00 + a A + b B + a b C at the fractions (a, b), so the ray's height above it is a
-  // quadratic in the range, whose first root in the cell is the hit.
+  // h00 + a ha + b hb + a b hab at the fractions (a, b), so the ray's height above it is a
+  // quadratic in the range, whose first root in the cell is the hit. The walk visits every
+  // cell the ray passes over inside the slab: its cost grows with the ray's horizontal run
+  // there (0.2 m / tan(elevation) over the level's texel), unbounded towards the horizon.
   const MipTexture::Placement place = heights_.placement();
   const MipTexture::LevelTexels level = heights_.levelTexels(march.level);
   const double per_m = place.inv_texel_m * level.scale;

@@ -14,7 +14,8 @@ namespace hvio::sim {
 // How a ray meets the surface: kMarch, steps of one to two texels then regula falsi (4-13 %
 // of a hovering camera's rays land more than 1 cm behind the first crossing, lib/sim/README.md,
 // Speed); kExact, the first crossing of the ray with the bilinear patch of each texel cell it
-// passes over, in order (a quadratic per cell).
+// passes over, in order (a quadratic per cell; as many cells as the ray's run through the
+// slab holds, so rays near the horizon are slow).
 enum class ReliefIntersection { kMarch, kExact };
 
 class Heightfield {

@@ -1,5 +1,5 @@
 // The ground the rig flies over: albedo (reflectance in [0, 1]) and geometry. helipad and
-// asphalt are the plane z = 0; lawn is a heightfield 0 <= z <= kLawnMaxHeightM ray-marched as
+// asphalt are the plane z = 0; lawn is a heightfield 0 <= z <= kLawnMaxHeightM ray-cast as
 // real geometry, so a homography is only approximately valid over it (paper IV.D).
 #pragma once
 
@@ -33,7 +33,7 @@ struct GroundTarget {
 struct SceneParams {
   int texture_size = 2048;  // texels per side of each texture layer (power of two)
   // How rays meet the lawn's relief (lawn.intersection): the march draws the results'
-  // datasets; exact has no misses and costs more (lib/sim/README.md, Speed).
+  // datasets; exact steps over no blade and costs more (lib/sim/README.md, Speed).
   ReliefIntersection lawn_intersection = ReliefIntersection::kMarch;
 };
 

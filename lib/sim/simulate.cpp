@@ -202,26 +202,18 @@ const std::vector<std::pair<std::string, SceneType>> kSceneNames = {
 const std::vector<std::pair<std::string, ReliefIntersection>> kIntersectionNames = {
     {"march", ReliefIntersection::kMarch}, {"exact", ReliefIntersection::kExact}};
 
-template <typename E>
-std::string nameOf(const std::vector<std::pair<std::string, E>>& names, E value) {
-  for (const auto& [name, v] : names) {
-    if (v == value) return name;
-  }
-  return {};
-}
-
 // simulation.yaml beside mav0/: the settings that tell datasets of one scenario apart, under
 // their scenario keys, and the renderer (the two are not interchangeable for results).
 std::string simulationRecord(const SimParams& params, double duration_s) {
   std::ostringstream out;
   out << "# written by hvio simulate (keys: lib/sim/README.md)\n"
-      << "scene: " << nameOf(kSceneNames, params.scene) << "\nseed: " << params.seed
+      << "scene: " << enumName(kSceneNames, params.scene) << "\nseed: " << params.seed
       << "\nduration_s: " << fmt::format("{}", duration_s)  // shortest exact form
       << "\ncamera: {width: " << params.rig.width << ", height: " << params.rig.height
       << "}\nscene_texture: {size: " << params.scene_params.texture_size << "}\n";
   if (params.scene == SceneType::kLawn) {
     out << "lawn: {intersection: "
-        << nameOf(kIntersectionNames, params.scene_params.lawn_intersection) << "}\n";
+        << enumName(kIntersectionNames, params.scene_params.lawn_intersection) << "}\n";
   }
   out << "# reference: the scene's albedo at every sample; albedo_cache: the default cache\n"
       << "renderer: " << (params.albedo_cache_mb > 0.0 ? "albedo_cache" : "reference") << "\n";

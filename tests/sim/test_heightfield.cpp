@@ -118,48 +118,51 @@ TEST(Heightfield, ExactIntersectionIsTheFirstCrossing) {
     const Heightfield marched(heights, kMaxHeightM);
     EXPECT_FALSE(exact.marchesFourRaysAtOnce());
     size_t rays = 0, on_surface = 0, at_top = 0, at_bottom = 0, march_behind = 0;
-    for (const double height_m : {0.05, 0.35, 1.0, 6.0}) {
-      for (int row = 0; row < 4; ++row) {
-        std::uniform_real_distribution<double> xy(-50.0, 50.0);
-        const Vec3 o_w(xy(rng), xy(rng), height_m);
-        const size_t n = 161;
-        const std::vector<Vec3> d_w = fanOfRays(&rng, n);
-        const std::vector<double> footprint_per_m(n, row % 2 == 0 ? 0.0 : 2e-3);
-        std::vector<double> t_row(n);
-        exact.intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t_row.data());
-        for (size_t i = 0; i < n; ++i) {
-          Heightfield::March march{};
-          double t = -1.0;
-          if (!exact.intersect(o_w, d_w[i], footprint_per_m[i], &t)) {
-            EXPECT_LT(t_row[i], 0.0);
-            continue;
-          }
-          EXPECT_TRUE(sameBits(t_row[i], t)) << "ray " << i;
-          ASSERT_TRUE(exact.plan(o_w, d_w[i], footprint_per_m[i], &march));
-          const auto gap = [&](double tt) {
-            const Vec3 p = o_w + tt * d_w[i];
-            return p.z() - heights.sampleLevel(march.level, p.x(), p.y());
-          };
-          ++rays;
-          ASSERT_GE(t, march.t_top);
-          ASSERT_LE(t, march.t_bottom);
-          if (t > march.t_top && t < march.t_bottom) {
-            EXPECT_NEAR(gap(t), 0.0, 1e-6) << "ray " << i << " at " << height_m << " m";
-            ++on_surface;
-          }
-          at_top += t == march.t_top;
-          at_bottom += t == march.t_bottom;
-          double first_below = march.t_bottom;
-          for (double tt = march.t_top; tt < t - 1e-6; tt += 5e-5) {
-            if (gap(tt) < -1e-6) {
-              first_below = tt;
-              break;
+    // Origins near the world's origin and 3e7 m away, where texel indices pass 2^31.
+    for (const double offset_m : {0.0, 3e7}) {
+      for (const double height_m : {0.05, 0.35, 1.0, 6.0}) {
+        for (int row = 0; row < 2; ++row) {
+          std::uniform_real_distribution<double> xy(-50.0, 50.0);
+          const Vec3 o_w(offset_m + xy(rng), xy(rng), height_m);
+          const size_t n = 161;
+          const std::vector<Vec3> d_w = fanOfRays(&rng, n);
+          const std::vector<double> footprint_per_m(n, row % 2 == 0 ? 0.0 : 2e-3);
+          std::vector<double> t_row(n);
+          exact.intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t_row.data());
+          for (size_t i = 0; i < n; ++i) {
+            Heightfield::March march{};
+            double t = -1.0;
+            if (!exact.intersect(o_w, d_w[i], footprint_per_m[i], &t)) {
+              EXPECT_LT(t_row[i], 0.0);
+              continue;
             }
+            EXPECT_TRUE(sameBits(t_row[i], t)) << "ray " << i;  // rows go ray by ray
+            ASSERT_TRUE(exact.plan(o_w, d_w[i], footprint_per_m[i], &march));
+            const auto gap = [&](double tt) {
+              const Vec3 p = o_w + tt * d_w[i];
+              return p.z() - heights.sampleLevel(march.level, p.x(), p.y());
+            };
+            ++rays;
+            ASSERT_GE(t, march.t_top);
+            ASSERT_LE(t, march.t_bottom);
+            if (t > march.t_top && t < march.t_bottom) {
+              EXPECT_NEAR(gap(t), 0.0, 1e-6) << "ray " << i << " at " << height_m << " m";
+              ++on_surface;
+            }
+            at_top += t == march.t_top;
+            at_bottom += t == march.t_bottom;
+            double first_below = march.t_bottom;
+            for (double tt = march.t_top; tt < t - 1e-6; tt += 5e-5) {
+              if (gap(tt) < -1e-6) {
+                first_below = tt;
+                break;
+              }
+            }
+            EXPECT_GE(first_below, t - 1e-6) << "ray " << i << " at " << height_m << " m";
+            double t_march = 0.0;
+            marched.intersect(o_w, d_w[i], footprint_per_m[i], &t_march);
+            march_behind += t_march > t + 0.01;
           }
-          EXPECT_GE(first_below, t - 1e-6) << "ray " << i << " at " << height_m << " m";
-          double t_march = 0.0;
-          marched.intersect(o_w, d_w[i], footprint_per_m[i], &t_march);
-          march_behind += t_march > t + 0.01;
         }
       }
     }
