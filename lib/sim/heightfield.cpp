@@ -200,6 +200,7 @@ double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec
   int64_t ix = detail::floorToInt(x0 + march.t_top * dx);
   int64_t iy = detail::floorToInt(y0 + march.t_top * dy);
   // Ranges at which the track enters the next column and the next row of cells.
+  const int step_x = dx > 0.0 ? 1 : -1, step_y = dy > 0.0 ? 1 : -1;
   double t_next_x = dx != 0.0 ? (static_cast<double>(ix + (dx > 0.0)) - x0) / dx : inf;
   double t_next_y = dy != 0.0 ? (static_cast<double>(iy + (dy > 0.0)) - y0) / dy : inf;
   const double t_cell_x = dx != 0.0 ? std::abs(1.0 / dx) : inf;
@@ -238,10 +239,10 @@ double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec
     if (t_out >= march.t_bottom) return march.t_bottom;
     t_in = t_out;
     if (t_next_x < t_next_y) {
-      ix += dx > 0.0 ? 1 : -1;
+      ix += step_x;
       t_next_x += t_cell_x;
     } else {
-      iy += dy > 0.0 ? 1 : -1;
+      iy += step_y;
       t_next_y += t_cell_y;
     }
   }

@@ -166,7 +166,7 @@ TEST(Heightfield, ExactIntersectionIsTheFirstCrossing) {
         }
       }
     }
-    EXPECT_EQ(rays, 4u * 4 * (161 - 2));
+    EXPECT_EQ(rays, 2u * 4 * 2 * (161 - 2));  // offsets x heights x rows, less two per row
     if (lawn) {
       // All but the rays from 0.05 m, which start inside the grass (range t_top = 0).
       EXPECT_GT(on_surface, rays * 7 / 10);
