@@ -22,7 +22,7 @@ struct Setup {
   SimParams params;
   hvio::Calibration calib;
   std::unique_ptr<Scene> scene;
-  explicit Setup(SceneType type, ReliefIntersection lawn = ReliefIntersection::kMarch) {
+  explicit Setup(SceneType type, ReliefIntersection lawn = SceneParams().lawn_intersection) {
     params.scene = type;
     params.scene_params.lawn_intersection = lawn;
     calib = makeCalibration(params);
@@ -88,12 +88,11 @@ void renderLawnHover5mCached(benchmark::State& state) {
   renderPair(state, SceneType::kLawn, 5.0, 0.0, true);
 }
 
-// The lawn's ray march alone (about half of a lawn frame): every pixel ray of cam0 hovering
-// at 6 m, where the 60 s vertical take-off spends most of its time. by_row: the rays of each
-// image row in one Scene::intersectAll, as the renderer casts them (the march four at a time
-// with AVX2); else one Scene::intersect per ray. `lawn`: the march or the exact intersection.
-void lawnIntersect(benchmark::State& state, bool by_row,
-                   ReliefIntersection lawn = ReliefIntersection::kMarch) {
+// The lawn's intersection alone (about a third of a lawn frame): every pixel ray of cam0
+// hovering at 6 m, where the 60 s vertical take-off spends most of its time. by_row: the rays
+// of each image row in one Scene::intersectAll, as the renderer casts them (four at a time in
+// AVX2 lanes); else one Scene::intersect per ray. `lawn`: the march or the exact intersection.
+void lawnIntersect(benchmark::State& state, bool by_row, ReliefIntersection lawn) {
   const Setup setup(SceneType::kLawn, lawn);
   const hvio::CameraModel& model = setup.calib.cam0.model;
   std::vector<Vec3> d_c;
@@ -126,8 +125,15 @@ void lawnIntersect(benchmark::State& state, bool by_row,
   state.counters["rays_per_s"] =
       benchmark::Counter(static_cast<double>(frame) * d_c.size(), benchmark::Counter::kIsRate);
 }
-void lawnIntersectHover6m(benchmark::State& state) { lawnIntersect(state, false); }
-void lawnIntersectRowsHover6m(benchmark::State& state) { lawnIntersect(state, true); }
+void lawnIntersectHover6m(benchmark::State& state) {
+  lawnIntersect(state, false, ReliefIntersection::kMarch);
+}
+void lawnIntersectRowsHover6m(benchmark::State& state) {
+  lawnIntersect(state, true, ReliefIntersection::kMarch);
+}
+void lawnIntersectExactHover6m(benchmark::State& state) {
+  lawnIntersect(state, false, ReliefIntersection::kExact);
+}
 void lawnIntersectExactRowsHover6m(benchmark::State& state) {
   lawnIntersect(state, true, ReliefIntersection::kExact);
 }
@@ -214,6 +220,7 @@ BENCHMARK(renderLawnRestCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderLawnHover5mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectRowsHover6m)->Unit(benchmark::kMillisecond);
+BENCHMARK(lawnIntersectExactHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectExactRowsHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectionMisses)
     ->ArgsProduct({{35, 100, 200, 600}, {0, 1}})

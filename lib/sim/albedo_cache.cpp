@@ -8,26 +8,6 @@ namespace hvio::sim {
 namespace {
 
 constexpr size_t kTileBytes = sizeof(float) * AlbedoCache::kStride * AlbedoCache::kStride;
-// log2 of a positive normal number from its exponent bits and the series of
-// log2((1 + t) / (1 - t)) for its mantissa m = (1 + t) / (1 - t) in [1, 2): within 2e-6 of
-// std::log2 at a fraction of its cost (rendering takes one per sample), and the level blend
-// weight needs no more.
-double fastLog2(double x) {
-  uint64_t bits = 0;
-  std::memcpy(&bits, &x, sizeof bits);
-  const int exponent = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
-  bits = (bits & 0x000fffffffffffffull) | 0x3ff0000000000000ull;
-  double m = 0.0;
-  std::memcpy(&m, &bits, sizeof m);
-  const double t = (m - 1.0) / (m + 1.0), t2 = t * t;
-  // 2 / ln 2 * (t + t^3 / 3 + t^5 / 5 + t^7 / 7 + t^9 / 9), t < 1/3.
-  const double series =
-      2.8853900817779268 +
-      t2 * (0.9617966939259756 +
-            t2 * (0.5770780163555854 + t2 * (0.41219858311113244 + t2 * 0.32059889797532524)));
-  return exponent + t * series;
-}
-
 uint64_t tileKey(int level, int64_t tile_x, int64_t tile_y) {
   // 29 bits per tile index cover +-2^28 tiles, +-4194 km at level 0: far beyond any scenario.
   constexpr uint64_t kMask = (1ull << 29) - 1;
@@ -106,16 +86,6 @@ void AlbedoCache::evictOldestHalf() const {
       ++it;
     }
   }
-}
-
-double AlbedoCache::Reader::albedo(double x_m, double y_m, double footprint_m) {
-  const double lod = fastLog2(std::max(footprint_m, 1e-12)) - kLevel0Log2TexelM;
-  if (lod <= 0.0) return bilinear(0, x_m, y_m);
-  if (lod >= kLevels - 1) return bilinear(kLevels - 1, x_m, y_m);
-  const int l0 = static_cast<int>(lod);
-  const double w = lod - l0;
-  const double a = bilinear(l0, x_m, y_m);
-  return a + w * (bilinear(l0 + 1, x_m, y_m) - a);
 }
 
 }  // namespace hvio::sim

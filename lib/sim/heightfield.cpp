@@ -12,6 +12,29 @@
 namespace hvio::sim {
 namespace {
 
+// Heightfield::plan: rays whose z is above kMaxDownZ (horizontal or up) miss; footprints are at
+// least kMinFootprintM; a march takes at most kMaxSteps steps.
+constexpr double kMaxDownZ = -1e-6;
+constexpr double kMinFootprintM = 1e-6;
+constexpr double kMaxSteps = 96.0;
+
+// A ray's ground track in the cell coordinates of one level (texel centres at integers,
+// sim/texture.h): (x0 + t dx, y0 + t dy), with dx = (cos d_x + sin d_y) per_m and
+// dy = (-sin d_x + cos d_y) per_m for the ray's direction d.
+struct CellFrame {
+  CellFrame(const MipTexture& heights, const MipTexture::LevelTexels& level, const Vec3& o_w)
+      : place(heights.placement()),
+        per_m(place.inv_texel_m * level.scale),
+        x0(((place.cos * o_w.x() + place.sin * o_w.y()) * place.inv_texel_m + place.offset_u) *
+               level.scale -
+           0.5),
+        y0(((-place.sin * o_w.x() + place.cos * o_w.y()) * place.inv_texel_m + place.offset_v) *
+               level.scale -
+           0.5) {}
+  MipTexture::Placement place;
+  double per_m, x0, y0;
+};
+
 #ifdef HVIO_SIM_AVX2
 
 // Heightfield::march for four rays from one origin whose marches read the same level, in the
@@ -105,7 +128,161 @@ class FourRays {
   __m256d ox_, oy_, oz_, dx_, dy_, dz_;
 };
 
-// The only entry from code built for any x86-64: no AVX type crosses it.
+// Heightfield::plan for four rays from one origin, its arithmetic lane by lane: std::max(a, b)
+// is _mm256_max_pd(b, a) and std::clamp a max then a min, also for NaN. Like marchFourRays, an
+// entry from code built for any x86-64: no AVX type crosses it.
+HVIO_SIM_AVX2_TARGET void planFourRays(const MipTexture& heights, double max_height_m,
+                                       const Vec3& o_w, const Vec3* d_w,
+                                       const double* footprint_per_m, Heightfield::March* marches,
+                                       bool* planned) {
+  const __m256d dx = _mm256_setr_pd(d_w[0].x(), d_w[1].x(), d_w[2].x(), d_w[3].x());
+  const __m256d dy = _mm256_setr_pd(d_w[0].y(), d_w[1].y(), d_w[2].y(), d_w[3].y());
+  const __m256d dz = _mm256_setr_pd(d_w[0].z(), d_w[1].z(), d_w[2].z(), d_w[3].z());
+  const __m256d oz = _mm256_set1_pd(o_w.z());
+  const __m256d down = _mm256_xor_pd(dz, _mm256_set1_pd(-0.0));
+  const __m256d t_top = _mm256_max_pd(
+      _mm256_div_pd(_mm256_sub_pd(oz, _mm256_set1_pd(max_height_m)), down), _mm256_setzero_pd());
+  const __m256d t_bottom = _mm256_div_pd(oz, down);
+  const __m256d fp = _mm256_max_pd(_mm256_set1_pd(kMinFootprintM),
+                                   _mm256_mul_pd(_mm256_loadu_pd(footprint_per_m), t_top));
+  const __m256d step_xy =
+      _mm256_mul_pd(_mm256_set1_pd(2.0), _mm256_max_pd(_mm256_set1_pd(heights.texelSize()), fp));
+  const __m256d depth = _mm256_sub_pd(t_bottom, t_top);
+  const __m256d horizontal = _mm256_mul_pd(
+      depth, _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy))));
+  const __m256d steps = _mm256_min_pd(
+      _mm256_set1_pd(kMaxSteps),
+      _mm256_max_pd(_mm256_set1_pd(1.0), _mm256_ceil_pd(_mm256_div_pd(horizontal, step_xy))));
+  const __m256d dt = _mm256_div_pd(depth, steps);
+  alignas(32) double top[4], bottom[4], step_dt[4], footprint[4], step_count[4];
+  _mm256_store_pd(top, t_top);
+  _mm256_store_pd(bottom, t_bottom);
+  _mm256_store_pd(step_dt, dt);
+  _mm256_store_pd(footprint, fp);
+  _mm256_store_pd(step_count, steps);
+  // !(d_z > kMaxDownZ), true for NaN as in the scalar test.
+  const int down_lanes =
+      _mm256_movemask_pd(_mm256_cmp_pd(dz, _mm256_set1_pd(kMaxDownZ), _CMP_NGT_UQ));
+  const bool above = !(o_w.z() <= 0.0);
+  for (int k = 0; k < 4; ++k) {
+    planned[k] = above && (down_lanes >> k & 1) != 0;
+    if (!planned[k]) continue;
+    marches[k] = {top[k], bottom[k], step_dt[k], static_cast<int>(step_count[k]),
+                  heights.coarserLevel(footprint[k])};
+  }
+}
+
+// Heightfield::firstCrossing for four rays from one origin whose walks read the same level, its
+// arithmetic lane by lane (std::min and std::max as in planFourRays; the cell indices are
+// integer-valued doubles, exact below 2^53). The lanes walk their cells together until every
+// ray has met the surface or the ground. An entry from code built for any x86-64.
+HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights,
+                                                const Heightfield::March* marches, const Vec3& o_w,
+                                                const Vec3* d_w, double* t) {
+  const MipTexture::LevelTexels level = heights.levelTexels(marches[0].level);
+  const CellFrame frame(heights, level, o_w);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  const __m256d inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+  const __m256d wx = _mm256_setr_pd(d_w[0].x(), d_w[1].x(), d_w[2].x(), d_w[3].x());
+  const __m256d wy = _mm256_setr_pd(d_w[0].y(), d_w[1].y(), d_w[2].y(), d_w[3].y());
+  const __m256d dz = _mm256_setr_pd(d_w[0].z(), d_w[1].z(), d_w[2].z(), d_w[3].z());
+  const __m256d cos = _mm256_set1_pd(frame.place.cos), sin = _mm256_set1_pd(frame.place.sin);
+  const __m256d per_m = _mm256_set1_pd(frame.per_m);
+  const __m256d dx =
+      _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(cos, wx), _mm256_mul_pd(sin, wy)), per_m);
+  const __m256d dy = _mm256_mul_pd(
+      _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(-frame.place.sin), wx), _mm256_mul_pd(cos, wy)),
+      per_m);
+  const __m256d x0 = _mm256_set1_pd(frame.x0), y0 = _mm256_set1_pd(frame.y0);
+  const __m256d oz = _mm256_set1_pd(o_w.z());
+  const __m256d t_top =
+      _mm256_setr_pd(marches[0].t_top, marches[1].t_top, marches[2].t_top, marches[3].t_top);
+  const __m256d t_bottom = _mm256_setr_pd(marches[0].t_bottom, marches[1].t_bottom,
+                                          marches[2].t_bottom, marches[3].t_bottom);
+  // The scalar walk's int64 cell (converted to double, so +0 for a cell 0: hence the + 0).
+  __m256d ix = _mm256_add_pd(_mm256_floor_pd(_mm256_add_pd(x0, _mm256_mul_pd(t_top, dx))), zero);
+  __m256d iy = _mm256_add_pd(_mm256_floor_pd(_mm256_add_pd(y0, _mm256_mul_pd(t_top, dy))), zero);
+  const __m256d right = _mm256_cmp_pd(dx, zero, _CMP_GT_OQ);
+  const __m256d up = _mm256_cmp_pd(dy, zero, _CMP_GT_OQ);
+  const __m256d step_x = _mm256_blendv_pd(_mm256_set1_pd(-1.0), one, right);
+  const __m256d step_y = _mm256_blendv_pd(_mm256_set1_pd(-1.0), one, up);
+  const __m256d moves_x = _mm256_cmp_pd(dx, zero, _CMP_NEQ_UQ);
+  const __m256d moves_y = _mm256_cmp_pd(dy, zero, _CMP_NEQ_UQ);
+  __m256d t_next_x = _mm256_blendv_pd(
+      inf, _mm256_div_pd(_mm256_sub_pd(_mm256_add_pd(ix, _mm256_and_pd(right, one)), x0), dx),
+      moves_x);
+  __m256d t_next_y = _mm256_blendv_pd(
+      inf, _mm256_div_pd(_mm256_sub_pd(_mm256_add_pd(iy, _mm256_and_pd(up, one)), y0), dy),
+      moves_y);
+  const __m256d t_cell_x = _mm256_blendv_pd(inf, avx2::abs(_mm256_div_pd(one, dx)), moves_x);
+  const __m256d t_cell_y = _mm256_blendv_pd(inf, avx2::abs(_mm256_div_pd(one, dy)), moves_y);
+  __m256d t_in = t_top, result = zero;
+  __m256d open = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  for (;;) {
+    const __m256d t_out = _mm256_min_pd(t_bottom, _mm256_min_pd(t_next_y, t_next_x));
+    const avx2::CellCorners c =
+        avx2::cellCorners(level, avx2::wrapTexel(level, ix), avx2::wrapTexel(level, iy));
+    const __m256d h00 = _mm256_cvtps_pd(c.v00), h10 = _mm256_cvtps_pd(c.v10);
+    const __m256d h01 = _mm256_cvtps_pd(c.v01), h11 = _mm256_cvtps_pd(c.v11);
+    const __m256d highest = _mm256_max_pd(h11, _mm256_max_pd(h01, _mm256_max_pd(h10, h00)));
+    const __m256d meets = _mm256_and_pd(
+        open, _mm256_cmp_pd(_mm256_add_pd(oz, _mm256_mul_pd(t_out, dz)), highest, _CMP_LE_OQ));
+    if (_mm256_movemask_pd(meets) != 0) {
+      const __m256d a = _mm256_sub_pd(_mm256_add_pd(x0, _mm256_mul_pd(t_in, dx)), ix);
+      const __m256d b = _mm256_sub_pd(_mm256_add_pd(y0, _mm256_mul_pd(t_in, dy)), iy);
+      const __m256d ha = _mm256_sub_pd(h10, h00), hb = _mm256_sub_pd(h01, h00);
+      const __m256d hab = _mm256_add_pd(_mm256_sub_pd(_mm256_sub_pd(h11, h10), h01), h00);
+      const __m256d surface = _mm256_add_pd(
+          _mm256_add_pd(_mm256_add_pd(h00, _mm256_mul_pd(a, ha)), _mm256_mul_pd(b, hb)),
+          _mm256_mul_pd(_mm256_mul_pd(a, b), hab));
+      const __m256d g0 = _mm256_sub_pd(_mm256_add_pd(oz, _mm256_mul_pd(t_in, dz)), surface);
+      const __m256d g1 = _mm256_sub_pd(
+          dz, _mm256_add_pd(
+                  _mm256_add_pd(_mm256_mul_pd(dx, ha), _mm256_mul_pd(dy, hb)),
+                  _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(a, dy), _mm256_mul_pd(b, dx)), hab)));
+      const __m256d g2 = _mm256_mul_pd(_mm256_mul_pd(_mm256_xor_pd(dx, sign), dy), hab);
+      const __m256d length = _mm256_sub_pd(t_out, t_in);
+      const __m256d linear =
+          _mm256_cmp_pd(_mm256_mul_pd(avx2::abs(g2), length),
+                        _mm256_mul_pd(_mm256_set1_pd(1e-12), avx2::abs(g1)), _CMP_LE_OQ);
+      const __m256d s_linear = _mm256_blendv_pd(inf, _mm256_div_pd(_mm256_xor_pd(g0, sign), g1),
+                                                _mm256_cmp_pd(g1, zero, _CMP_LT_OQ));
+      const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(g1, g1),
+                                         _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(4.0), g2), g0));
+      const __m256d root_disc =
+          _mm256_or_pd(avx2::abs(_mm256_sqrt_pd(disc)), _mm256_and_pd(sign, g1));  // copysign
+      const __m256d q = _mm256_mul_pd(_mm256_set1_pd(-0.5), _mm256_add_pd(g1, root_disc));
+      __m256d s_quadratic = inf;
+      for (const __m256d root : {_mm256_div_pd(q, g2), _mm256_div_pd(g0, q)}) {
+        const __m256d nearer = _mm256_and_pd(_mm256_cmp_pd(root, zero, _CMP_GE_OQ),
+                                             _mm256_cmp_pd(root, s_quadratic, _CMP_LT_OQ));
+        s_quadratic = _mm256_blendv_pd(s_quadratic, root, nearer);
+      }
+      s_quadratic = _mm256_blendv_pd(inf, s_quadratic, _mm256_cmp_pd(disc, zero, _CMP_GE_OQ));
+      const __m256d s = _mm256_blendv_pd(s_quadratic, s_linear, linear);
+      const __m256d at_top = _mm256_and_pd(meets, _mm256_cmp_pd(g0, zero, _CMP_LE_OQ));
+      const __m256d hit =
+          _mm256_andnot_pd(at_top, _mm256_and_pd(meets, _mm256_cmp_pd(s, length, _CMP_LE_OQ)));
+      result = _mm256_blendv_pd(result, t_in, at_top);
+      result = _mm256_blendv_pd(result, _mm256_min_pd(t_out, _mm256_add_pd(t_in, s)), hit);
+      open = _mm256_andnot_pd(_mm256_or_pd(at_top, hit), open);
+    }
+    const __m256d ground = _mm256_and_pd(open, _mm256_cmp_pd(t_out, t_bottom, _CMP_GE_OQ));
+    result = _mm256_blendv_pd(result, t_bottom, ground);
+    open = _mm256_andnot_pd(ground, open);
+    if (_mm256_movemask_pd(open) == 0) break;
+    t_in = t_out;
+    const __m256d along_x = _mm256_cmp_pd(t_next_x, t_next_y, _CMP_LT_OQ);
+    ix = _mm256_add_pd(ix, _mm256_and_pd(along_x, step_x));
+    t_next_x = _mm256_add_pd(t_next_x, _mm256_and_pd(along_x, t_cell_x));
+    iy = _mm256_add_pd(iy, _mm256_andnot_pd(along_x, step_y));
+    t_next_y = _mm256_add_pd(t_next_y, _mm256_andnot_pd(along_x, t_cell_y));
+  }
+  _mm256_storeu_pd(t, result);
+}
+
+// An entry from code built for any x86-64: no AVX type crosses it.
 HVIO_SIM_AVX2_TARGET void marchFourRays(const MipTexture& heights,
                                         const Heightfield::March* marches, const Vec3& o_w,
                                         const Vec3* d_w, double* t) {
@@ -120,25 +297,27 @@ Heightfield::Heightfield(MipTexture heights, double max_height_m, ReliefIntersec
     : heights_(std::move(heights)), max_height_m_(max_height_m), mode_(mode), four_lanes_(false) {
   if (heights_.levelCount() == 0) throw std::invalid_argument("heightfield without heights");
 #ifdef HVIO_SIM_AVX2
-  four_lanes_ =
-      mode_ == ReliefIntersection::kMarch && avx2::cpuHasAvx2() && avx2::gathersReach(heights_);
+  four_lanes_ = avx2::cpuHasAvx2() && avx2::gathersReach(heights_);
 #endif
 }
 
 bool Heightfield::plan(const Vec3& o_w, const Vec3& d_w, double footprint_per_m,
                        March* march) const {
-  if (d_w.z() > -1e-6 || o_w.z() <= 0.0) return false;
-  march->t_top = std::max(0.0, (o_w.z() - max_height_m_) / -d_w.z());
-  march->t_bottom = o_w.z() / -d_w.z();
+  // planFourRays does this arithmetic in four lanes: change both together.
+  if (d_w.z() > kMaxDownZ || o_w.z() <= 0.0) return false;
+  const double down = -d_w.z();
+  march->t_top = std::max(0.0, (o_w.z() - max_height_m_) / down);
+  march->t_bottom = o_w.z() / down;
   // Level of detail from the range at the top of the slab; steps of 2 max(footprint, level-0
   // texel), one to two texels of that level. They jump over blades narrower than a step: 4-13 %
   // of a hovering camera's rays meet the grass more than 1 cm too far (lib/sim/README.md,
   // Speed).
-  const double fp = std::max(footprint_per_m * march->t_top, 1e-6);
-  march->level = heights_.coarserLevel(std::log2(fp));
+  const double fp = std::max(footprint_per_m * march->t_top, kMinFootprintM);
+  march->level = heights_.coarserLevel(fp);
   const double step_xy = 2.0 * std::max(fp, heights_.texelSize());
-  const double horizontal = (march->t_bottom - march->t_top) * std::hypot(d_w.x(), d_w.y());
-  march->steps = std::clamp(static_cast<int>(std::ceil(horizontal / step_xy)), 1, 96);
+  const double horizontal =
+      (march->t_bottom - march->t_top) * std::sqrt(d_w.x() * d_w.x() + d_w.y() * d_w.y());
+  march->steps = static_cast<int>(std::clamp(std::ceil(horizontal / step_xy), 1.0, kMaxSteps));
   march->dt = (march->t_bottom - march->t_top) / march->steps;
   return true;
 }
@@ -183,19 +362,13 @@ double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec
   // quadratic in the range, whose first root in the cell is the hit. The walk visits every
   // cell the ray passes over inside the slab: its cost grows with the ray's horizontal run
   // there (0.2 m / tan(elevation) over the level's texel), unbounded towards the horizon.
-  const MipTexture::Placement place = heights_.placement();
+  // firstCrossingFourRays does this arithmetic in four lanes: change both together.
   const MipTexture::LevelTexels level = heights_.levelTexels(march.level);
-  const double per_m = place.inv_texel_m * level.scale;
-  const double x0 =
-      ((place.cos * o_w.x() + place.sin * o_w.y()) * place.inv_texel_m + place.offset_u) *
-          level.scale -
-      0.5;
-  const double y0 =
-      ((-place.sin * o_w.x() + place.cos * o_w.y()) * place.inv_texel_m + place.offset_v) *
-          level.scale -
-      0.5;
-  const double dx = (place.cos * d_w.x() + place.sin * d_w.y()) * per_m;
-  const double dy = (-place.sin * d_w.x() + place.cos * d_w.y()) * per_m;
+  const CellFrame frame(heights_, level, o_w);
+  const MipTexture::Placement& place = frame.place;
+  const double x0 = frame.x0, y0 = frame.y0;
+  const double dx = (place.cos * d_w.x() + place.sin * d_w.y()) * frame.per_m;
+  const double dy = (-place.sin * d_w.x() + place.cos * d_w.y()) * frame.per_m;
   const double inf = std::numeric_limits<double>::infinity();
   int64_t ix = detail::floorToInt(x0 + march.t_top * dx);
   int64_t iy = detail::floorToInt(y0 + march.t_top * dy);
@@ -248,11 +421,16 @@ double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec
   }
 }
 
+double Heightfield::cast(const March& march, const Vec3& o_w, const Vec3& d_w) const {
+  return mode_ == ReliefIntersection::kExact ? firstCrossing(march, o_w, d_w)
+                                             : this->march(march, o_w, d_w);
+}
+
 bool Heightfield::intersect(const Vec3& o_w, const Vec3& d_w, double footprint_per_m,
                             double* t) const {
   March m{};
   if (!plan(o_w, d_w, footprint_per_m, &m)) return false;
-  *t = mode_ == ReliefIntersection::kExact ? firstCrossing(m, o_w, d_w) : march(m, o_w, d_w);
+  *t = cast(m, o_w, d_w);
   return true;
 }
 
@@ -264,21 +442,22 @@ size_t Heightfield::intersectAll(const Vec3& o_w, const Vec3* d_w, const double*
     March marches[4];
     bool planned[4];
     for (; i + 4 <= n; i += 4) {
-      for (size_t k = 0; k < 4; ++k) {
-        planned[k] = plan(o_w, d_w[i + k], footprint_per_m[i + k], &marches[k]);
-      }
+      planFourRays(heights_, max_height_m_, o_w, d_w + i, footprint_per_m + i, marches, planned);
       const bool together = planned[0] && planned[1] && planned[2] && planned[3] &&
                             marches[1].level == marches[0].level &&
                             marches[2].level == marches[0].level &&
                             marches[3].level == marches[0].level;
       if (together) {
-        marchFourRays(heights_, marches, o_w, d_w + i, t + i);
+        if (mode_ == ReliefIntersection::kExact) {
+          firstCrossingFourRays(heights_, marches, o_w, d_w + i, t + i);
+        } else {
+          marchFourRays(heights_, marches, o_w, d_w + i, t + i);
+        }
         in_fours += 4;
         continue;
       }
-      for (size_t k = 0; k < 4; ++k) {
-        t[i + k] = planned[k] ? march(marches[k], o_w, d_w[i + k]) : -1.0;
-      }
+      for (size_t k = 0; k < 4; ++k)
+        t[i + k] = planned[k] ? cast(marches[k], o_w, d_w[i + k]) : -1.0;
     }
   }
 #endif

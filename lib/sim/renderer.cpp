@@ -37,8 +37,8 @@ double Illumination::gain(double t_s) const {
 
 double Illumination::shadow(double x_m, double y_m, double t_s) const {
   if (params_.cloud_shadow_depth <= 0.0) return 1.0;
-  const double n = clouds_.sampleCoarserLevel(x_m - params_.wind_mps.x() * t_s,
-                                              y_m - params_.wind_mps.y() * t_s, -30.0);
+  const double n =
+      clouds_.sampleLevel(0, x_m - params_.wind_mps.x() * t_s, y_m - params_.wind_mps.y() * t_s);
   // Soft shadow edge: the penumbra of a cloud is wide.
   const double x = std::clamp((n - threshold_) / 0.4 + 0.5, 0.0, 1.0);
   return 1.0 - params_.cloud_shadow_depth * x * x * (3.0 - 2.0 * x);
@@ -120,7 +120,7 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
   auto render_rows = [&](int v_begin, int v_end) {
     AlbedoSampler albedo(scene, albedo_cache);
     std::vector<Vec3> d_w_mid(w);
-    std::vector<double> footprint_per_m(w), t_mid(w);
+    std::vector<double> footprint_per_m(w), t_mid(w), x_m(w), y_m(w), footprint_m(w), sum(w);
     for (int v = v_begin; v < v_end; ++v) {
       cv::RNG rng(noise_seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(v));
       cv::Mat1f normal(1, w);
@@ -145,22 +145,17 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
         footprint_per_m[u] = pixel_angle_[row_begin + u];
       }
       scene.intersectAll(o_w[mid], d_w_mid.data(), footprint_per_m.data(), w, t_mid.data());
-      uint8_t* row = image[v];
-      for (int u = 0; u < w; ++u) {
-        const size_t i = row_begin + u;
-        const Vec3& d_c = bearing_c_[i];
-        const double pixel_angle = pixel_angle_[i];
-        if (t_mid[u] < 0.0) {
-          row[u] = cv::saturate_cast<uint8_t>(dn_scale * vignette_[i] * kMissAlbedo);
-          continue;
-        }
-        const double z_hit = o_w[mid].z() + t_mid[u] * d_w_mid[u].z();
-        const int k = u / kShadowStepPx;
-        const double a = static_cast<double>(u - k * kShadowStepPx) / kShadowStepPx;
-        const double irradiance = shadow[k] + a * (shadow[k + 1] - shadow[k]);
-        double sum = 0.0;
-        for (size_t s = 0; s < n; ++s) {
-          const Vec3 d_w = R_w_c[s] * d_c;
+      // In passes over the row, so that the divisions and square roots of neighbouring pixels
+      // overlap: for each pose, where the pixels' rays meet the ground and their footprints
+      // there, then the albedo summed over the poses; last the sensor.
+      std::fill(sum.begin(), sum.end(), 0.0);
+      for (size_t s = 0; s < n; ++s) {
+        for (int u = 0; u < w; ++u) {
+          if (t_mid[u] < 0.0) continue;
+          const size_t i = row_begin + u;
+          const Vec3& d_c = bearing_c_[i];
+          const Vec3 d_w = s == mid ? d_w_mid[u] : Vec3(R_w_c[s] * d_c);
+          const double z_hit = o_w[mid].z() + t_mid[u] * d_w_mid[u].z();
           const double t = s == mid ? t_mid[u] : (o_w[s].z() - z_hit) / -d_w.z();
           // Defocus blur circle (thin lens, pixels) at this depth.
           const double depth = t * d_c.z();
@@ -169,12 +164,27 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
               std::sqrt(1.0 + defocus_px * defocus_px + spacing_px * spacing_px);
           // Geometric mean of the footprint's axes on the ground (the long one grows as
           // 1 / cos(incidence)).
-          const double footprint_m =
+          const double pixel_angle = pixel_angle_[i];
+          footprint_m[u] =
               t * pixel_angle * filter_px / std::sqrt(std::max(std::abs(d_w.z()), 1e-3));
-          const Vec3 hit = o_w[s] + t * d_w;
-          sum += albedo(hit.x(), hit.y(), footprint_m);
+          x_m[u] = o_w[s].x() + t * d_w.x();
+          y_m[u] = o_w[s].y() + t * d_w.y();
         }
-        double dn = dn_scale * vignette_[i] * irradiance * sum / static_cast<double>(n);
+        for (int u = 0; u < w; ++u) {
+          if (t_mid[u] >= 0.0) sum[u] += albedo(x_m[u], y_m[u], footprint_m[u]);
+        }
+      }
+      uint8_t* row = image[v];
+      for (int u = 0; u < w; ++u) {
+        const size_t i = row_begin + u;
+        if (t_mid[u] < 0.0) {
+          row[u] = cv::saturate_cast<uint8_t>(dn_scale * vignette_[i] * kMissAlbedo);
+          continue;
+        }
+        const int k = u / kShadowStepPx;
+        const double a = static_cast<double>(u - k * kShadowStepPx) / kShadowStepPx;
+        const double irradiance = shadow[k] + a * (shadow[k + 1] - shadow[k]);
+        double dn = dn_scale * vignette_[i] * irradiance * sum[u] / static_cast<double>(n);
         if (noisy) {
           const double sigma = std::sqrt(params_.read_noise_dn * params_.read_noise_dn +
                                          params_.shot_noise_dn * std::max(dn, 0.0));

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -49,13 +50,11 @@ class MipTexture {
   }
   // The same with log2(footprint_m) given, for callers sampling several layers at one point.
   float sampleLog2(double x_m, double y_m, double log2_footprint_m) const;
-  // Bilinear value of the single level whose texel is at least the footprint (no blend
-  // between levels: half the cost, for geometry that is sampled many times per ray).
-  float sampleCoarserLevel(double x_m, double y_m, double log2_footprint_m) const {
-    return sampleLevel(coarserLevel(log2_footprint_m), x_m, y_m);
-  }
-  // The level sampleCoarserLevel reads, and its bilinear value at (x, y).
-  int coarserLevel(double log2_footprint_m) const;
+  // The finest level whose texel is at least footprint_m, ceil(log2(footprint_m / texel)),
+  // clamped to the levels: exact from the bits of the ratio (no log2; a footprint of exactly
+  // 2^k texels is level k), for geometry that reads one level many times per ray.
+  int coarserLevel(double footprint_m) const;
+  // Bilinear value of one level at (x, y) (no blend between levels).
   float sampleLevel(int level, double x_m, double y_m) const;
   float mean() const { return mean_; }
   double texelSize() const { return texel_m_; }
@@ -119,10 +118,14 @@ inline Vec2 MipTexture::texelCoordinates(double x_m, double y_m) const {
               (-sin_ * x_m + cos_ * y_m) * inv_texel_m_ + offset_texels_.y());
 }
 
-inline int MipTexture::coarserLevel(double log2_footprint_m) const {
-  const int top = static_cast<int>(levels_.size()) - 1;
-  return std::clamp(static_cast<int>(-detail::floorToInt(log2_texel_m_ - log2_footprint_m)), 0,
-                    top);
+inline int MipTexture::coarserLevel(double footprint_m) const {
+  // ratio = m 2^e with m in [1, 2): ceil(log2(ratio)) is e, plus one unless m is 1.
+  const double ratio = footprint_m * inv_texel_m_;
+  uint64_t bits = 0;
+  std::memcpy(&bits, &ratio, sizeof bits);
+  constexpr uint64_t kMantissa = (uint64_t{1} << 52) - 1;
+  const int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023 + ((bits & kMantissa) != 0 ? 1 : 0);
+  return std::clamp(e, 0, static_cast<int>(levels_.size()) - 1);
 }
 
 inline float MipTexture::sampleLevel(int level, double x_m, double y_m) const {

@@ -51,9 +51,43 @@ class TexelPlacement {
   __m256d cos_, sin_, minus_sin_, inv_texel_, offset_u_, offset_v_;
 };
 
+// |x| (std::abs: the sign bit cleared).
+HVIO_SIM_AVX2_TARGET inline __m256d abs(__m256d x) {
+  return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
+}
+
 // i - size floor(i / size) for integer-valued i.
 HVIO_SIM_AVX2_TARGET inline __m256d wrapIndex(__m256d i, __m256d size, __m256d inv_size) {
   return _mm256_sub_pd(i, _mm256_mul_pd(size, _mm256_floor_pd(_mm256_mul_pd(i, inv_size))));
+}
+
+// The texel indices of a level for four integer-valued coordinates i, modulo the level's size
+// as the scalar int64 & mask: wrapped in double first (exact: integers and powers of two below
+// 2^53), so that they fit int32 wherever the point is; a NaN converts to INT_MIN, which the
+// mask turns into texel 0.
+HVIO_SIM_AVX2_TARGET inline __m128i wrapTexel(const MipTexture::LevelTexels& level, __m256d i) {
+  const double size = static_cast<double>(level.mask) + 1.0;
+  return _mm_and_si128(
+      _mm256_cvtpd_epi32(wrapIndex(i, _mm256_set1_pd(size), _mm256_set1_pd(1.0 / size))),
+      _mm_set1_epi32(level.mask));
+}
+
+// The texels of the cells whose first corner is texel (x0, y0) of a level (wrapTexel indices):
+// v00 there, v10 next in x, v01 next in y, v11.
+struct CellCorners {
+  __m128 v00, v10, v01, v11;
+};
+HVIO_SIM_AVX2_TARGET inline CellCorners cellCorners(const MipTexture::LevelTexels& level,
+                                                    __m128i x0, __m128i y0) {
+  const __m128i one = _mm_set1_epi32(1), mask = _mm_set1_epi32(level.mask);
+  const __m128i row_stride = _mm_set1_epi32(level.row_stride);
+  const __m128i x1 = _mm_and_si128(_mm_add_epi32(x0, one), mask);
+  const __m128i row0 = _mm_mullo_epi32(y0, row_stride);
+  const __m128i row1 = _mm_mullo_epi32(_mm_and_si128(_mm_add_epi32(y0, one), mask), row_stride);
+  return {_mm_i32gather_ps(level.texels, _mm_add_epi32(row0, x0), 4),
+          _mm_i32gather_ps(level.texels, _mm_add_epi32(row0, x1), 4),
+          _mm_i32gather_ps(level.texels, _mm_add_epi32(row1, x0), 4),
+          _mm_i32gather_ps(level.texels, _mm_add_epi32(row1, x1), 4)};
 }
 
 // MipTexture::bilinear for four points of one level, (u, v) in level-0 texel coordinates (the
@@ -67,25 +101,10 @@ HVIO_SIM_AVX2_TARGET inline __m128 bilinear(const MipTexture::LevelTexels& level
   const __m256d floor_u = _mm256_floor_pd(fu), floor_v = _mm256_floor_pd(fv);
   const __m128 au = _mm256_cvtpd_ps(_mm256_sub_pd(fu, floor_u));
   const __m128 av = _mm256_cvtpd_ps(_mm256_sub_pd(fv, floor_v));
-  // The texel index modulo the level's size, as the scalar int64 & mask: wrapped in double
-  // first (exact: integers and powers of two below 2^53), so that it fits int32 wherever the
-  // point is; a NaN converts to INT_MIN, which the mask turns into texel 0.
-  const double size = static_cast<double>(level.mask) + 1.0;
-  const __m256d size4 = _mm256_set1_pd(size), inv_size4 = _mm256_set1_pd(1.0 / size);
-  const __m128i one = _mm_set1_epi32(1), mask = _mm_set1_epi32(level.mask);
-  const __m128i row_stride = _mm_set1_epi32(level.row_stride);
-  const __m128i x0 = _mm_and_si128(_mm256_cvtpd_epi32(wrapIndex(floor_u, size4, inv_size4)), mask);
-  const __m128i y0 = _mm_and_si128(_mm256_cvtpd_epi32(wrapIndex(floor_v, size4, inv_size4)), mask);
-  const __m128i x1 = _mm_and_si128(_mm_add_epi32(x0, one), mask);
-  const __m128i row0 = _mm_mullo_epi32(y0, row_stride);
-  const __m128i row1 = _mm_mullo_epi32(_mm_and_si128(_mm_add_epi32(y0, one), mask), row_stride);
-  const __m128 v00 = _mm_i32gather_ps(level.texels, _mm_add_epi32(row0, x0), 4);
-  const __m128 v10 = _mm_i32gather_ps(level.texels, _mm_add_epi32(row0, x1), 4);
-  const __m128 v01 = _mm_i32gather_ps(level.texels, _mm_add_epi32(row1, x0), 4);
-  const __m128 v11 = _mm_i32gather_ps(level.texels, _mm_add_epi32(row1, x1), 4);
+  const CellCorners c = cellCorners(level, wrapTexel(level, floor_u), wrapTexel(level, floor_v));
   // detail::bilerp.
-  const __m128 top = _mm_add_ps(v00, _mm_mul_ps(au, _mm_sub_ps(v10, v00)));
-  const __m128 bottom = _mm_add_ps(v01, _mm_mul_ps(au, _mm_sub_ps(v11, v01)));
+  const __m128 top = _mm_add_ps(c.v00, _mm_mul_ps(au, _mm_sub_ps(c.v10, c.v00)));
+  const __m128 bottom = _mm_add_ps(c.v01, _mm_mul_ps(au, _mm_sub_ps(c.v11, c.v01)));
   return _mm_add_ps(top, _mm_mul_ps(av, _mm_sub_ps(bottom, top)));
 }
 

@@ -47,61 +47,65 @@ std::vector<MipTexture> reliefs() {
 }
 
 TEST(Heightfield, RowsOfRaysMeetTheGroundWhereEachRayDoes) {
-  // The renderer casts a pixel row at once, four rays per AVX2 march; each range must be the
-  // single ray's to the bit, so that the images do not depend on the CPU.
+  // The renderer casts a pixel row at once, four rays in AVX2 lanes (marched or walked cell by
+  // cell); each range must be the single ray's to the bit, so that the images do not depend on
+  // the CPU.
   std::mt19937_64 rng(3);
   const std::vector<MipTexture> all_reliefs = reliefs();
-  for (const MipTexture& heights : all_reliefs) {
-    const Heightfield field(heights, kMaxHeightM);
-    if (!field.marchesFourRaysAtOnce()) GTEST_SKIP() << "no AVX2: rows are marched ray by ray";
-    size_t rays = 0, in_fours = 0, misses = 0, mixed_groups = 0, at_bottom = 0;
-    // Origins near the world's origin and 3e7 m away, where texel indices pass 2^31.
-    for (const double offset_m : {0.0, 3e7}) {
-      for (const double height_m : {0.05, 0.15, 0.35, 1.0, 6.0, 30.0}) {
-        for (int row = 0; row < 20; ++row) {
-          std::uniform_real_distribution<double> xy(-50.0, 50.0);
-          const Vec3 o_w(offset_m + xy(rng), xy(rng), height_m);
-          const size_t n = 641;  // not a multiple of four: the last ray goes alone
-          const std::vector<Vec3> d_w = fanOfRays(&rng, n);
-          // Footprints growing along the row, so that the level changes within it; every
-          // fourth row at the finest level.
-          std::vector<double> footprint_per_m(n), t(n, 0.0);
-          for (size_t i = 0; i < n; ++i) {
-            footprint_per_m[i] = row % 4 == 0 ? 0.0 : 1e-3 * (1.0 + 3.0 * i / n);
-          }
-          in_fours += field.intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t.data());
-          rays += n;
-          // The march's special cases: a range that is its plan's t_top or t_bottom.
-          std::vector<Heightfield::March> marches(n);
-          std::vector<bool> planned(n);
-          for (size_t i = 0; i < n; ++i) {
-            planned[i] = field.plan(o_w, d_w[i], footprint_per_m[i], &marches[i]);
-            at_bottom += planned[i] && t[i] == marches[i].t_bottom;
-          }
-          for (size_t g = 0; g + 4 <= n; g += 4) {
-            int top = 0;
-            for (size_t i = g; i < g + 4; ++i) top += planned[i] && t[i] == marches[i].t_top;
-            mixed_groups += top > 0 && top < 4;
-          }
-          for (size_t i = 0; i < n; ++i) {
-            double t_single = 0.0;
-            if (!field.intersect(o_w, d_w[i], footprint_per_m[i], &t_single)) {
-              ++misses;
-              EXPECT_LT(t[i], 0.0) << "ray " << i << " at " << height_m << " m";
-              continue;
+  for (const ReliefIntersection mode : {ReliefIntersection::kMarch, ReliefIntersection::kExact}) {
+    SCOPED_TRACE(mode == ReliefIntersection::kExact ? "exact" : "march");
+    for (const MipTexture& heights : all_reliefs) {
+      const Heightfield field(heights, kMaxHeightM, mode);
+      if (!field.castsFourRaysAtOnce()) GTEST_SKIP() << "no AVX2: rows are cast ray by ray";
+      size_t rays = 0, in_fours = 0, misses = 0, mixed_groups = 0, at_bottom = 0;
+      // Origins near the world's origin and 3e7 m away, where texel indices pass 2^31.
+      for (const double offset_m : {0.0, 3e7}) {
+        for (const double height_m : {0.05, 0.15, 0.35, 1.0, 6.0, 30.0}) {
+          for (int row = 0; row < 20; ++row) {
+            std::uniform_real_distribution<double> xy(-50.0, 50.0);
+            const Vec3 o_w(offset_m + xy(rng), xy(rng), height_m);
+            const size_t n = 641;  // not a multiple of four: the last ray goes alone
+            const std::vector<Vec3> d_w = fanOfRays(&rng, n);
+            // Footprints growing along the row, so that the level changes within it; every
+            // fourth row at the finest level.
+            std::vector<double> footprint_per_m(n), t(n, 0.0);
+            for (size_t i = 0; i < n; ++i) {
+              footprint_per_m[i] = row % 4 == 0 ? 0.0 : 1e-3 * (1.0 + 3.0 * i / n);
             }
-            EXPECT_TRUE(sameBits(t[i], t_single))
-                << "ray " << i << " at " << height_m << " m: " << t[i] << " against " << t_single;
+            in_fours += field.intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t.data());
+            rays += n;
+            // The march's special cases: a range that is its plan's t_top or t_bottom.
+            std::vector<Heightfield::March> marches(n);
+            std::vector<bool> planned(n);
+            for (size_t i = 0; i < n; ++i) {
+              planned[i] = field.plan(o_w, d_w[i], footprint_per_m[i], &marches[i]);
+              at_bottom += planned[i] && t[i] == marches[i].t_bottom;
+            }
+            for (size_t g = 0; g + 4 <= n; g += 4) {
+              int top = 0;
+              for (size_t i = g; i < g + 4; ++i) top += planned[i] && t[i] == marches[i].t_top;
+              mixed_groups += top > 0 && top < 4;
+            }
+            for (size_t i = 0; i < n; ++i) {
+              double t_single = 0.0;
+              if (!field.intersect(o_w, d_w[i], footprint_per_m[i], &t_single)) {
+                ++misses;
+                EXPECT_LT(t[i], 0.0) << "ray " << i << " at " << height_m << " m";
+                continue;
+              }
+              EXPECT_TRUE(sameBits(t[i], t_single))
+                  << "ray " << i << " at " << height_m << " m: " << t[i] << " against " << t_single;
+            }
           }
         }
       }
-    }
-    EXPECT_EQ(misses, 2u * 2 * 6 * 20);  // the upward and the grazing ray of each row
-    // All but the groups holding a rejected ray, a level change or the last ray.
-    EXPECT_GT(in_fours, rays * 9 / 10);
-    if (&heights != &all_reliefs.front()) {
-      EXPECT_GT(mixed_groups, 100u);
-      EXPECT_GT(at_bottom, 100u);
+      EXPECT_EQ(misses, 2u * 2 * 6 * 20);  // the upward and the grazing ray of each row
+      // All but the groups holding a rejected ray, a level change or the last ray.
+      EXPECT_GT(in_fours, rays * 9 / 10);
+      if (&heights != &all_reliefs.front()) {
+        EXPECT_GT(mixed_groups, 100u);
+        EXPECT_GT(at_bottom, 100u);
+      }
     }
   }
 }
@@ -115,8 +119,7 @@ TEST(Heightfield, ExactIntersectionIsTheFirstCrossing) {
   for (const MipTexture& heights : all_reliefs) {
     const bool lawn = &heights == &all_reliefs.front();
     const Heightfield exact(heights, kMaxHeightM, ReliefIntersection::kExact);
-    const Heightfield marched(heights, kMaxHeightM);
-    EXPECT_FALSE(exact.marchesFourRaysAtOnce());
+    const Heightfield marched(heights, kMaxHeightM, ReliefIntersection::kMarch);
     size_t rays = 0, on_surface = 0, at_top = 0, at_bottom = 0, march_behind = 0;
     // Origins near the world's origin and 3e7 m away, where texel indices pass 2^31.
     for (const double offset_m : {0.0, 3e7}) {
@@ -136,7 +139,7 @@ TEST(Heightfield, ExactIntersectionIsTheFirstCrossing) {
               EXPECT_LT(t_row[i], 0.0);
               continue;
             }
-            EXPECT_TRUE(sameBits(t_row[i], t)) << "ray " << i;  // rows go ray by ray
+            EXPECT_TRUE(sameBits(t_row[i], t)) << "ray " << i;
             ASSERT_TRUE(exact.plan(o_w, d_w[i], footprint_per_m[i], &march));
             const auto gap = [&](double tt) {
               const Vec3 p = o_w + tt * d_w[i];
@@ -180,7 +183,8 @@ TEST(Heightfield, ExactIntersectionIsTheFirstCrossing) {
 }
 
 TEST(Heightfield, NeedsHeights) {
-  EXPECT_THROW(Heightfield(MipTexture(), kMaxHeightM), std::invalid_argument);
+  EXPECT_THROW(Heightfield(MipTexture(), kMaxHeightM, ReliefIntersection::kExact),
+               std::invalid_argument);
 }
 
 TEST(Heightfield, LawnSceneCastsRowsThroughItsHeightfield) {

@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -47,6 +49,22 @@ TEST(Texture, MipSamplingAveragesOverTheFootprint) {
   EXPECT_NEAR(tex.sample(0.035, 0.045, 0.001), img(4, 3), 1e-6);  // texel centre, magnified
   EXPECT_NEAR(tex.sample(0.035, 0.045, 0.04), 0.5, 1e-6);         // footprint of 4 texels
   EXPECT_NEAR(tex.sample(0.3, 0.2, 10.0), 0.5, 1e-6);             // beyond the top level
+}
+
+TEST(Texture, CoarserLevelIsTheFinestWhoseTexelCoversTheFootprint) {
+  // 64 texels: levels 0-6. A texel of 0.004 m is not a power of two, so the boundaries are
+  // where log2 rounds either way.
+  const MipTexture tex(cv::Mat1f(64, 64, 0.0f), 0.004, 0.0, Vec2::Zero());
+  EXPECT_EQ(tex.coarserLevel(0.0), 0);
+  EXPECT_EQ(tex.coarserLevel(1e-9), 0);
+  for (int level = 0; level <= 6; ++level) {
+    const double texel_m = 0.004 * std::ldexp(1.0, level);
+    EXPECT_EQ(tex.coarserLevel(texel_m), level) << level;
+    EXPECT_EQ(tex.coarserLevel(std::nextafter(texel_m, 1.0)), std::min(level + 1, 6)) << level;
+    EXPECT_EQ(tex.coarserLevel(0.75 * texel_m), level) << level;
+  }
+  EXPECT_EQ(tex.coarserLevel(1e9), 6);
+  EXPECT_EQ(tex.coarserLevel(std::numeric_limits<double>::infinity()), 6);
 }
 
 // Albedo differences between neighbours 2.5 mm apart (both directions) on the 1 m x 1 m patch
