@@ -32,9 +32,9 @@ struct GroundTarget {
 
 struct SceneParams {
   int texture_size = 2048;  // texels per side of each texture layer (power of two)
-  // How rays meet the lawn's relief (lawn.intersection): the march draws the results'
-  // datasets; exact steps over no blade and costs more (lib/sim/README.md, Speed).
-  ReliefIntersection lawn_intersection = ReliefIntersection::kMarch;
+  // How rays meet the lawn's relief (lawn.intersection): exact steps over no blade; the march,
+  // the default before 2026-12-17, misses thin blades (lib/sim/README.md, Speed).
+  ReliefIntersection lawn_intersection = ReliefIntersection::kExact;
 };
 
 class Scene {

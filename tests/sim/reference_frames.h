@@ -19,6 +19,8 @@ struct ReferenceFrame {
   std::string scenario;  // configs/sim/<scenario>.yaml
   std::string scene;
   double t_s;  // mid-exposure time of the left image
+  // lawn.intersection: the references were drawn by the march (the default until 2026-12-17).
+  std::string lawn_intersection = "march";
 };
 
 // Fast motion close to the lawn (4 blur poses), a helipad flight leg, asphalt at hover, the
@@ -31,12 +33,26 @@ inline std::vector<ReferenceFrame> referenceFrames() {
           {"hover_lawn", "vertical_takeoff", "lawn", 15.0}};
 }
 
+// The reference frames and the lawn's among them met exactly, as `hvio simulate` draws the
+// lawn by default (named exact_<name>).
+inline std::vector<ReferenceFrame> defaultRendererFrames() {
+  std::vector<ReferenceFrame> frames = referenceFrames();
+  for (const ReferenceFrame& frame : referenceFrames()) {
+    if (frame.scene != "lawn") continue;
+    frames.push_back(frame);
+    frames.back().name = "exact_" + frame.name;
+    frames.back().lawn_intersection = "exact";
+  }
+  return frames;
+}
+
 // cached: albedo through an AlbedoCache (the default, render.albedo_cache_mb > 0) instead of
 // the scene's per-sample albedo the references were drawn with.
 inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached = false) {
-  const sim::SimParams params = loadScenario(
-      "configs/sim/" + frame.scenario + ".yaml",
-      {"camera.width=320", "camera.height=200", "scene_texture.size=512", "scene=" + frame.scene});
+  const sim::SimParams params =
+      loadScenario("configs/sim/" + frame.scenario + ".yaml",
+                   {"camera.width=320", "camera.height=200", "scene_texture.size=512",
+                    "scene=" + frame.scene, "lawn.intersection=" + frame.lawn_intersection});
   const Calibration calib = sim::makeCalibration(params);
   const auto scene = sim::makeScene(params);
   const sim::Trajectory trajectory = sim::makeTrajectory(params, *scene);

@@ -266,12 +266,13 @@ TEST(Renderer, DrawsTheReferenceFramesOfTheUnoptimisedRenderer) {
 
 // What `hvio simulate` draws by default must not change unnoticed either: the reference frames
 // through the albedo cache against tests/sim/data/cached_<name>.png (drawn by the renderer of
-// 5a89c26), with the same bound. For an intended change of the default images, run it once
+// 5a89c26; the exact_ lawn frames by that of the change that made the exact intersection the
+// default), with the same bound. For an intended change of the default images, run it once
 // with HVIO_UPDATE_GOLDEN=1 in the environment: it writes the files (and fails); look at them
 // and commit them.
 TEST(Renderer, DrawsTheCachedFramesAsBefore) {
   const bool update = std::getenv("HVIO_UPDATE_GOLDEN") != nullptr;
-  for (const test::ReferenceFrame& frame : test::referenceFrames()) {
+  for (const test::ReferenceFrame& frame : test::defaultRendererFrames()) {
     const std::string path = "tests/sim/data/cached_" + frame.name + ".png";
     const cv::Mat1b image = test::renderReferenceFrame(frame, true);
     if (update) {
