@@ -274,10 +274,11 @@ HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights,
     if (_mm256_movemask_pd(open) == 0) break;
     t_in = t_out;
     const __m256d along_x = _mm256_cmp_pd(t_next_x, t_next_y, _CMP_LT_OQ);
-    ix = _mm256_add_pd(ix, _mm256_and_pd(along_x, step_x));
-    t_next_x = _mm256_add_pd(t_next_x, _mm256_and_pd(along_x, t_cell_x));
-    iy = _mm256_add_pd(iy, _mm256_andnot_pd(along_x, step_y));
-    t_next_y = _mm256_add_pd(t_next_y, _mm256_andnot_pd(along_x, t_cell_y));
+    // Blends, not masked additions: a t_next of -0 plus 0 would become +0.
+    ix = _mm256_blendv_pd(ix, _mm256_add_pd(ix, step_x), along_x);
+    t_next_x = _mm256_blendv_pd(t_next_x, _mm256_add_pd(t_next_x, t_cell_x), along_x);
+    iy = _mm256_blendv_pd(_mm256_add_pd(iy, step_y), iy, along_x);
+    t_next_y = _mm256_blendv_pd(_mm256_add_pd(t_next_y, t_cell_y), t_next_y, along_x);
   }
   _mm256_storeu_pd(t, result);
 }

@@ -171,7 +171,7 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
           y_m[u] = o_w[s].y() + t * d_w.y();
         }
         for (int u = 0; u < w; ++u) {
-          if (t_mid[u] >= 0.0) sum[u] += albedo(x_m[u], y_m[u], footprint_m[u]);
+          if (!(t_mid[u] < 0.0)) sum[u] += albedo(x_m[u], y_m[u], footprint_m[u]);
         }
       }
       uint8_t* row = image[v];

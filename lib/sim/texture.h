@@ -51,8 +51,9 @@ class MipTexture {
   // The same with log2(footprint_m) given, for callers sampling several layers at one point.
   float sampleLog2(double x_m, double y_m, double log2_footprint_m) const;
   // The finest level whose texel is at least footprint_m, ceil(log2(footprint_m / texel)),
-  // clamped to the levels: exact from the bits of the ratio (no log2; a footprint of exactly
-  // 2^k texels is level k), for geometry that reads one level many times per ray.
+  // clamped to the levels, for geometry that reads one level many times per ray. From the bits
+  // of the ratio footprint_m * (1 / texel) (no log2): exact for the ratio as rounded, so a
+  // footprint of 2^k texels is level k wherever that product rounds to 2^k.
   int coarserLevel(double footprint_m) const;
   // Bilinear value of one level at (x, y) (no blend between levels).
   float sampleLevel(int level, double x_m, double y_m) const;

@@ -34,6 +34,18 @@ std::vector<Vec3> fanOfRays(std::mt19937_64* rng, size_t n) {
   return d;
 }
 
+// fanOfRays with three rays whose ground tracks run along the texel grid of `heights`, where
+// the cell walk never crosses a column, a row or either (their track's cell-coordinate
+// component is exactly 0): the nadir and, not normalised, one along each texture axis.
+std::vector<Vec3> fanWithGridRays(std::mt19937_64* rng, size_t n, const MipTexture& heights) {
+  std::vector<Vec3> d = fanOfRays(rng, n);
+  const double c = heights.placement().cos, s = heights.placement().sin;
+  d[n / 4] = Vec3(0.0, 0.0, -1.0);
+  d[2 * n / 3] = Vec3(-s, c, -1.0);
+  d[3 * n / 4] = Vec3(c, s, -1.0);
+  return d;
+}
+
 // The lawn's grass relief, and a pattern of 0.16 m squares 0.2, 0 and 0.05 m high: rays
 // above the high squares hit the slab's top, rays over the bare ground reach z = 0 without a
 // bracket, and a group of four rays can mix both with ordinary hits.
@@ -65,7 +77,7 @@ TEST(Heightfield, RowsOfRaysMeetTheGroundWhereEachRayDoes) {
             std::uniform_real_distribution<double> xy(-50.0, 50.0);
             const Vec3 o_w(offset_m + xy(rng), xy(rng), height_m);
             const size_t n = 641;  // not a multiple of four: the last ray goes alone
-            const std::vector<Vec3> d_w = fanOfRays(&rng, n);
+            const std::vector<Vec3> d_w = fanWithGridRays(&rng, n, heights);
             // Footprints growing along the row, so that the level changes within it; every
             // fourth row at the finest level.
             std::vector<double> footprint_per_m(n), t(n, 0.0);
@@ -128,7 +140,7 @@ TEST(Heightfield, ExactIntersectionIsTheFirstCrossing) {
           std::uniform_real_distribution<double> xy(-50.0, 50.0);
           const Vec3 o_w(offset_m + xy(rng), xy(rng), height_m);
           const size_t n = 161;
-          const std::vector<Vec3> d_w = fanOfRays(&rng, n);
+          const std::vector<Vec3> d_w = fanWithGridRays(&rng, n, heights);
           const std::vector<double> footprint_per_m(n, row % 2 == 0 ? 0.0 : 2e-3);
           std::vector<double> t_row(n);
           exact.intersectAll(o_w, d_w.data(), footprint_per_m.data(), n, t_row.data());
