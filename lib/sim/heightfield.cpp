@@ -176,11 +176,13 @@ HVIO_SIM_AVX2_TARGET void planFourRays(const MipTexture& heights, double max_hei
 // arithmetic lane by lane (std::min and std::max as in planFourRays; the cell indices are
 // integer-valued doubles, exact below 2^53). The lanes walk their cells together until every
 // ray has met the surface or the ground. An entry from code built for any x86-64.
-HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights,
+HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights, const cv::Mat4f& cells,
                                                 const Heightfield::March* marches, const Vec3& o_w,
                                                 const Vec3* d_w, double* t) {
   const MipTexture::LevelTexels level = heights.levelTexels(marches[0].level);
   const CellFrame frame(heights, level, o_w);
+  const cv::Vec4f* records = cells.ptr<cv::Vec4f>();
+  const __m128i cells_per_row = _mm_set1_epi32(cells.cols);
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
   const __m256d sign = _mm256_set1_pd(-0.0);
   const __m256d inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
@@ -221,10 +223,16 @@ HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights,
   __m256d open = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
   for (;;) {
     const __m256d t_out = _mm256_min_pd(t_bottom, _mm256_min_pd(t_next_y, t_next_x));
-    const avx2::CellCorners c =
-        avx2::cellCorners(level, avx2::wrapTexel(level, ix), avx2::wrapTexel(level, iy));
-    const __m256d h00 = _mm256_cvtps_pd(c.v00), h10 = _mm256_cvtps_pd(c.v10);
-    const __m256d h01 = _mm256_cvtps_pd(c.v01), h11 = _mm256_cvtps_pd(c.v11);
+    const __m128i cell_x = avx2::wrapTexel(level, ix), cell_y = avx2::wrapTexel(level, iy);
+    alignas(16) int32_t cell[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(cell),
+                    _mm_add_epi32(_mm_mullo_epi32(cell_y, cells_per_row), cell_x));
+    // Lane k's corners in row k, transposed: corner j of the four lanes in row j.
+    __m128 c00 = _mm_load_ps(records[cell[0]].val), c10 = _mm_load_ps(records[cell[1]].val);
+    __m128 c01 = _mm_load_ps(records[cell[2]].val), c11 = _mm_load_ps(records[cell[3]].val);
+    _MM_TRANSPOSE4_PS(c00, c10, c01, c11);
+    const __m256d h00 = _mm256_cvtps_pd(c00), h10 = _mm256_cvtps_pd(c10);
+    const __m256d h01 = _mm256_cvtps_pd(c01), h11 = _mm256_cvtps_pd(c11);
     const __m256d highest = _mm256_max_pd(h11, _mm256_max_pd(h01, _mm256_max_pd(h10, h00)));
     const __m256d meets = _mm256_and_pd(
         open, _mm256_cmp_pd(_mm256_add_pd(oz, _mm256_mul_pd(t_out, dz)), highest, _CMP_LE_OQ));
@@ -297,6 +305,20 @@ HVIO_SIM_AVX2_TARGET void marchFourRays(const MipTexture& heights,
 Heightfield::Heightfield(MipTexture heights, double max_height_m, ReliefIntersection mode)
     : heights_(std::move(heights)), max_height_m_(max_height_m), mode_(mode), four_lanes_(false) {
   if (heights_.levelCount() == 0) throw std::invalid_argument("heightfield without heights");
+  for (int l = 0; mode_ == ReliefIntersection::kExact && l < heights_.levelCount(); ++l) {
+    const MipTexture::LevelTexels level = heights_.levelTexels(l);
+    const int size = level.mask + 1;
+    cv::Mat4f& cells = cells_.emplace_back(size, size);
+    for (int r0 = 0; r0 < size; ++r0) {
+      const float* row0 = level.texels + static_cast<ptrdiff_t>(r0) * level.row_stride;
+      const float* row1 =
+          level.texels + static_cast<ptrdiff_t>((r0 + 1) & level.mask) * level.row_stride;
+      for (int c0 = 0; c0 < size; ++c0) {
+        const int c1 = (c0 + 1) & level.mask;
+        cells(r0, c0) = cv::Vec4f(row0[c0], row0[c1], row1[c0], row1[c1]);
+      }
+    }
+  }
 #ifdef HVIO_SIM_AVX2
   four_lanes_ = avx2::cpuHasAvx2() && avx2::gathersReach(heights_);
 #endif
@@ -365,6 +387,7 @@ double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec
   // there (0.2 m / tan(elevation) over the level's texel), unbounded towards the horizon.
   // firstCrossingFourRays does this arithmetic in four lanes: change both together.
   const MipTexture::LevelTexels level = heights_.levelTexels(march.level);
+  const cv::Mat4f& cells = cells_[march.level];
   const CellFrame frame(heights_, level, o_w);
   const MipTexture::Placement& place = frame.place;
   const double x0 = frame.x0, y0 = frame.y0;
@@ -381,12 +404,9 @@ double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec
   const double t_cell_y = dy != 0.0 ? std::abs(1.0 / dy) : inf;
   for (double t_in = march.t_top;;) {
     const double t_out = std::min({t_next_x, t_next_y, march.t_bottom});
-    const int c0 = static_cast<int>(ix & level.mask), r0 = static_cast<int>(iy & level.mask);
-    const float* row0 = level.texels + static_cast<ptrdiff_t>(r0) * level.row_stride;
-    const float* row1 =
-        level.texels + static_cast<ptrdiff_t>((r0 + 1) & level.mask) * level.row_stride;
-    const int c1 = (c0 + 1) & level.mask;
-    const double h00 = row0[c0], h10 = row0[c1], h01 = row1[c0], h11 = row1[c1];
+    const cv::Vec4f& corners =
+        cells(static_cast<int>(iy & level.mask), static_cast<int>(ix & level.mask));
+    const double h00 = corners[0], h10 = corners[1], h01 = corners[2], h11 = corners[3];
     // The ray descends: above the highest corner where it leaves the cell, it misses it.
     if (o_w.z() + t_out * d_w.z() <= std::max({h00, h10, h01, h11})) {
       const double a = x0 + t_in * dx - static_cast<double>(ix);
@@ -450,7 +470,7 @@ size_t Heightfield::intersectAll(const Vec3& o_w, const Vec3* d_w, const double*
                             marches[3].level == marches[0].level;
       if (together) {
         if (mode_ == ReliefIntersection::kExact) {
-          firstCrossingFourRays(heights_, marches, o_w, d_w + i, t + i);
+          firstCrossingFourRays(heights_, cells_[marches[0].level], marches, o_w, d_w + i, t + i);
         } else {
           marchFourRays(heights_, marches, o_w, d_w + i, t + i);
         }

@@ -5,6 +5,9 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
 
 #include "core/types.h"
 #include "sim/texture.h"
@@ -57,6 +60,11 @@ class Heightfield {
   double firstCrossing(const March& march, const Vec3& o_w, const Vec3& d_w) const;
 
   MipTexture heights_;
+  // kExact: per level, the corner heights of each cell side by side, (h00, h10, h01, h11) of
+  // the cell whose first corner is texel (c, r) at (r, c), wrapped. A walk reads a cell in one
+  // aligned load instead of four scattered ones, at four times the heights' memory (85 MB for
+  // the lawn's 2048^2 texels).
+  std::vector<cv::Mat4f> cells_;
   double max_height_m_;
   ReliefIntersection mode_;
   bool four_lanes_;
