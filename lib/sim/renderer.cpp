@@ -2,17 +2,114 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <thread>
 
 #include <opencv2/core.hpp>
 
+#include "sim/texture_avx2.h"
+
 namespace hvio::sim {
 namespace {
 
 constexpr int kCloudTextureSize = 256;
-constexpr double kMissAlbedo = 0.5;
-constexpr int kShadowStepPx = 8;  // a ray that never meets the ground (not in our scenes)
+constexpr double kMissAlbedo = 0.5;  // a ray that never meets the ground (not in our scenes)
+constexpr int kShadowStepPx = 8;
+
+// What the footprint pass of a row needs at the middle pose (CameraRenderer::render).
+struct FootprintPass {
+  const Vec3* d_w;           // the rays in the world
+  const double* t;           // their ranges to the ground
+  const Vec3* d_c;           // and in the camera
+  const float* pixel_angle;  // rad
+  Vec3 o_w;                  // their origin
+  double defocus_scale;      // f_px aperture_m
+  double inv_focus, spacing_px;
+};
+
+// What the sensor pass of a row needs.
+struct SensorPass {
+  const double* sum;  // albedo summed over the poses
+  const float* vignette;
+  const float* shadow;  // every kShadowStepPx pixels
+  const float* normal;  // unit normal noise, or null
+  double dn_scale, poses, read_noise_dn, shot_noise_dn;
+};
+
+// The sensor pass for pixel u; sensorFourPixels does this arithmetic in four lanes: change
+// both together.
+uint8_t sensorPixel(const SensorPass& p, int u) {
+  const int k = u / kShadowStepPx;
+  const double a = static_cast<double>(u - k * kShadowStepPx) / kShadowStepPx;
+  const double irradiance = p.shadow[k] + a * (p.shadow[k + 1] - p.shadow[k]);
+  double dn = p.dn_scale * p.vignette[u] * irradiance * p.sum[u] / p.poses;
+  if (p.normal != nullptr) {
+    const double sigma =
+        std::sqrt(p.read_noise_dn * p.read_noise_dn + p.shot_noise_dn * std::max(dn, 0.0));
+    dn += sigma * p.normal[u];
+  }
+  return cv::saturate_cast<uint8_t>(dn);
+}
+
+#ifdef HVIO_SIM_AVX2
+
+// The footprint pass for pixels u..u+3 (u a multiple of 4): the scalar loop's arithmetic lane by
+// lane, std::max(a, b) as _mm256_max_pd(b, a). An entry from code built for any x86-64.
+HVIO_SIM_AVX2_TARGET void footprintsFourPixels(const FootprintPass& p, int u, double* footprint_m,
+                                               double* x_m, double* y_m) {
+  const Vec3* d = p.d_w + u;
+  const __m256d dx = _mm256_setr_pd(d[0].x(), d[1].x(), d[2].x(), d[3].x());
+  const __m256d dy = _mm256_setr_pd(d[0].y(), d[1].y(), d[2].y(), d[3].y());
+  const __m256d dz = _mm256_setr_pd(d[0].z(), d[1].z(), d[2].z(), d[3].z());
+  const Vec3* c = p.d_c + u;
+  const __m256d cz = _mm256_setr_pd(c[0].z(), c[1].z(), c[2].z(), c[3].z());
+  const __m256d t = _mm256_loadu_pd(p.t + u);
+  const __m256d depth = _mm256_mul_pd(t, cz);
+  const __m256d defocus =
+      _mm256_mul_pd(_mm256_set1_pd(p.defocus_scale),
+                    avx2::abs(_mm256_sub_pd(_mm256_div_pd(_mm256_set1_pd(1.0), depth),
+                                            _mm256_set1_pd(p.inv_focus))));
+  const __m256d filter = _mm256_sqrt_pd(
+      _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(1.0), _mm256_mul_pd(defocus, defocus)),
+                    _mm256_set1_pd(p.spacing_px * p.spacing_px)));
+  const __m256d pixel_angle = _mm256_cvtps_pd(_mm_loadu_ps(p.pixel_angle + u));
+  const __m256d slant = _mm256_sqrt_pd(_mm256_max_pd(_mm256_set1_pd(1e-3), avx2::abs(dz)));
+  _mm256_storeu_pd(footprint_m + u,
+                   _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(t, pixel_angle), filter), slant));
+  _mm256_storeu_pd(x_m + u, _mm256_add_pd(_mm256_set1_pd(p.o_w.x()), _mm256_mul_pd(t, dx)));
+  _mm256_storeu_pd(y_m + u, _mm256_add_pd(_mm256_set1_pd(p.o_w.y()), _mm256_mul_pd(t, dy)));
+}
+
+// The sensor pass for pixels u..u+3 (u a multiple of 4), as footprintsFourPixels;
+// cv::saturate_cast<uint8_t> is a conversion in the current rounding (cvRound) then two
+// saturating packs. An entry from code built for any x86-64.
+HVIO_SIM_AVX2_TARGET void sensorFourPixels(const SensorPass& p, int u, uint8_t* row) {
+  const int k = u / kShadowStepPx;
+  const double base = static_cast<double>(u - k * kShadowStepPx);
+  const __m256d a = _mm256_div_pd(_mm256_add_pd(_mm256_set1_pd(base), _mm256_setr_pd(0, 1, 2, 3)),
+                                  _mm256_set1_pd(kShadowStepPx));
+  const float step = p.shadow[k + 1] - p.shadow[k];
+  const __m256d irradiance =
+      _mm256_add_pd(_mm256_set1_pd(p.shadow[k]), _mm256_mul_pd(a, _mm256_set1_pd(step)));
+  const __m256d vignette = _mm256_cvtps_pd(_mm_loadu_ps(p.vignette + u));
+  __m256d dn = _mm256_div_pd(
+      _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(p.dn_scale), vignette), irradiance),
+                    _mm256_loadu_pd(p.sum + u)),
+      _mm256_set1_pd(p.poses));
+  if (p.normal != nullptr) {
+    const __m256d sigma = _mm256_sqrt_pd(_mm256_add_pd(
+        _mm256_set1_pd(p.read_noise_dn * p.read_noise_dn),
+        _mm256_mul_pd(_mm256_set1_pd(p.shot_noise_dn), _mm256_max_pd(_mm256_setzero_pd(), dn))));
+    dn = _mm256_add_pd(dn, _mm256_mul_pd(sigma, _mm256_cvtps_pd(_mm_loadu_ps(p.normal + u))));
+  }
+  const __m128i dn_int = _mm256_cvtpd_epi32(dn);
+  const int32_t bytes =
+      _mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(dn_int, dn_int), _mm_setzero_si128()));
+  std::memcpy(row + u, &bytes, sizeof bytes);
+}
+
+#endif
 
 }  // namespace
 
@@ -67,6 +164,15 @@ CameraRenderer::CameraRenderer(const CameraModel& model, const CameraRenderParam
       vignette_[i] = static_cast<float>(1.0 - params.vignetting * r * r);
     }
   }
+  setRendersFourPixelsAtOnce(true);
+}
+
+void CameraRenderer::setRendersFourPixelsAtOnce([[maybe_unused]] bool on) {
+#ifdef HVIO_SIM_AVX2
+  four_lanes_ = on && avx2::cpuHasAvx2();
+#else
+  four_lanes_ = false;
+#endif
 }
 
 double CameraRenderer::imageMotionPx(const Scene& scene, const SE3& T_w_c_begin,
@@ -149,8 +255,26 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
       // their footprints there, then the albedo summed over the poses; last the sensor. (The
       // passes alone measured no faster than one loop per pixel: lib/sim/README.md, Speed.)
       std::fill(sum.begin(), sum.end(), 0.0);
+      const FootprintPass footprint_pass{d_w_mid.data(),
+                                         t_mid.data(),
+                                         bearing_c_.data() + row_begin,
+                                         pixel_angle_.data() + row_begin,
+                                         o_w[mid],
+                                         f_px * aperture_m,
+                                         inv_focus,
+                                         spacing_px};
       for (size_t s = 0; s < n; ++s) {
-        for (int u = 0; u < w; ++u) {
+        int u = 0;
+#ifdef HVIO_SIM_AVX2
+        if (s == mid && four_lanes_) {
+          for (; u + 4 <= w; u += 4) {
+            footprintsFourPixels(footprint_pass, u, footprint_m.data(), x_m.data(), y_m.data());
+          }
+        }
+#endif
+        // footprintsFourPixels does this arithmetic in four lanes at the middle pose: change
+        // both together.
+        for (; u < w; ++u) {
           if (t_mid[u] < 0.0) continue;
           const size_t i = row_begin + u;
           const Vec3& d_c = bearing_c_[i];
@@ -159,7 +283,8 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
           const double t = s == mid ? t_mid[u] : (o_w[s].z() - z_hit) / -d_w.z();
           // Defocus blur circle (thin lens, pixels) at this depth.
           const double depth = t * d_c.z();
-          const double defocus_px = f_px * aperture_m * std::abs(1.0 / depth - inv_focus);
+          const double defocus_px =
+              footprint_pass.defocus_scale * std::abs(1.0 / depth - inv_focus);
           const double filter_px =
               std::sqrt(1.0 + defocus_px * defocus_px + spacing_px * spacing_px);
           // Geometric mean of the footprint's axes on the ground (the long one grows as
@@ -170,27 +295,30 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
           x_m[u] = o_w[s].x() + t * d_w.x();
           y_m[u] = o_w[s].y() + t * d_w.y();
         }
-        for (int u = 0; u < w; ++u) {
+        for (u = 0; u < w; ++u) {
           if (!(t_mid[u] < 0.0)) sum[u] += albedo(x_m[u], y_m[u], footprint_m[u]);
         }
       }
+      const SensorPass sensor{sum.data(),
+                              vignette_.data() + row_begin,
+                              shadow.data(),
+                              noisy ? normal[0] : nullptr,
+                              dn_scale,
+                              static_cast<double>(n),
+                              params_.read_noise_dn,
+                              params_.shot_noise_dn};
       uint8_t* row = image[v];
-      for (int u = 0; u < w; ++u) {
-        const size_t i = row_begin + u;
+      int u = 0;
+#ifdef HVIO_SIM_AVX2
+      if (four_lanes_) {
+        for (; u + 4 <= w; u += 4) sensorFourPixels(sensor, u, row);
+      }
+#endif
+      for (; u < w; ++u) row[u] = sensorPixel(sensor, u);
+      for (u = 0; u < w; ++u) {
         if (t_mid[u] < 0.0) {
-          row[u] = cv::saturate_cast<uint8_t>(dn_scale * vignette_[i] * kMissAlbedo);
-          continue;
+          row[u] = cv::saturate_cast<uint8_t>(dn_scale * vignette_[row_begin + u] * kMissAlbedo);
         }
-        const int k = u / kShadowStepPx;
-        const double a = static_cast<double>(u - k * kShadowStepPx) / kShadowStepPx;
-        const double irradiance = shadow[k] + a * (shadow[k + 1] - shadow[k]);
-        double dn = dn_scale * vignette_[i] * irradiance * sum[u] / static_cast<double>(n);
-        if (noisy) {
-          const double sigma = std::sqrt(params_.read_noise_dn * params_.read_noise_dn +
-                                         params_.shot_noise_dn * std::max(dn, 0.0));
-          dn += sigma * normal(0, u);
-        }
-        row[u] = cv::saturate_cast<uint8_t>(dn);
       }
     }
   };

@@ -75,6 +75,11 @@ class CameraRenderer {
                    uint64_t noise_seed) const;
 
   const CameraModel& model() const { return model_; }
+  // Whether the footprint and sensor passes of a row take four pixels at once in AVX2 lanes:
+  // by default on an x86-64 CPU with AVX2. Either way the images are the same to the byte;
+  // the switch is for tests and benchmarks.
+  bool rendersFourPixelsAtOnce() const { return four_lanes_; }
+  void setRendersFourPixelsAtOnce(bool on);
 
  private:
   CameraModel model_;
@@ -83,6 +88,7 @@ class CameraRenderer {
   std::vector<Vec3> bearing_c_;     // unit ray of every pixel centre
   std::vector<float> pixel_angle_;  // angular size of every pixel, rad
   std::vector<float> vignette_;
+  bool four_lanes_ = false;
 };
 
 }  // namespace hvio::sim

@@ -47,8 +47,10 @@ inline std::vector<ReferenceFrame> defaultRendererFrames() {
 }
 
 // cached: albedo through an AlbedoCache (the default, render.albedo_cache_mb > 0) instead of
-// the scene's per-sample albedo the references were drawn with.
-inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached = false) {
+// the scene's per-sample albedo the references were drawn with. four_lanes: the renderer's
+// passes four pixels at once where the CPU can (the default).
+inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached = false,
+                                      bool four_lanes = true) {
   const sim::SimParams params =
       loadScenario("configs/sim/" + frame.scenario + ".yaml",
                    {"camera.width=320", "camera.height=200", "scene_texture.size=512",
@@ -57,7 +59,8 @@ inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached =
   const auto scene = sim::makeScene(params);
   const sim::Trajectory trajectory = sim::makeTrajectory(params, *scene);
   const sim::Illumination illumination(params.illumination, params.seed);
-  const sim::CameraRenderer renderer(calib.cam0.model, params.render, 1.0);
+  sim::CameraRenderer renderer(calib.cam0.model, params.render, 1.0);
+  renderer.setRendersFourPixelsAtOnce(four_lanes);
   const sim::AlbedoCache cache(*scene, 64 << 20);
   return sim::renderExposure(renderer, *scene, cached ? &cache : nullptr, illumination, trajectory,
                              calib.cam0.T_b_c, frame.t_s, params.render.exposure_ms * 1e-3, 12345);

@@ -286,6 +286,21 @@ TEST(Renderer, DrawsTheCachedFramesAsBefore) {
   }
 }
 
+// The passes in AVX2 lanes do the scalar arithmetic: the same bytes, with and without the cache
+// (the frames hold blur poses, noise, defocus and both lawn intersections).
+TEST(Renderer, FourPixelLanesDrawTheSameBytes) {
+  const bool lanes =
+      sim::CameraRenderer(CameraModel(), sim::CameraRenderParams(), 1.0).rendersFourPixelsAtOnce();
+  if (!lanes) GTEST_SKIP() << "no AVX2 on this CPU: the scalar passes are the only ones";
+  for (const test::ReferenceFrame& frame : test::defaultRendererFrames()) {
+    for (const bool cached : {false, true}) {
+      const cv::Mat1b four = test::renderReferenceFrame(frame, cached, true);
+      const cv::Mat1b one = test::renderReferenceFrame(frame, cached, false);
+      EXPECT_EQ(cv::countNonZero(four != one), 0) << frame.name << (cached ? " cached" : "");
+    }
+  }
+}
+
 double meanAbsLaplacian(const cv::Mat1b& image) {
   cv::Mat laplacian;
   cv::Laplacian(image, laplacian, CV_32F);
