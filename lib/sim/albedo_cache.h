@@ -26,10 +26,13 @@
 namespace hvio::sim {
 namespace detail {
 
+// The series 2 / ln 2 * (t + t^3 / 3 + t^5 / 5 + t^7 / 7 + t^9 / 9) = t (c0 + t^2 (c1 + ...)).
+constexpr double kLog2Series[5] = {2.8853900817779268, 0.9617966939259756, 0.5770780163555854,
+                                   0.41219858311113244, 0.32059889797532524};
 // log2 of a positive normal number from its exponent bits and the series of
-// log2((1 + t) / (1 - t)) for its mantissa m = (1 + t) / (1 - t) in [1, 2): within 2e-6 of
-// std::log2 at a fraction of its cost (rendering takes one per sample), and the level blend
-// weight needs no more.
+// log2((1 + t) / (1 - t)) for its mantissa m = (1 + t) / (1 - t) in [1, 2), t < 1/3: within
+// 2e-6 of std::log2 at a fraction of its cost (rendering takes one per sample), and the level
+// blend weight needs no more.
 inline double fastLog2(double x) {
   uint64_t bits = 0;
   std::memcpy(&bits, &x, sizeof bits);
@@ -38,11 +41,8 @@ inline double fastLog2(double x) {
   double m = 0.0;
   std::memcpy(&m, &bits, sizeof m);
   const double t = (m - 1.0) / (m + 1.0), t2 = t * t;
-  // 2 / ln 2 * (t + t^3 / 3 + t^5 / 5 + t^7 / 7 + t^9 / 9), t < 1/3.
-  const double series =
-      2.8853900817779268 +
-      t2 * (0.9617966939259756 +
-            t2 * (0.5770780163555854 + t2 * (0.41219858311113244 + t2 * 0.32059889797532524)));
+  const double* c = kLog2Series;
+  const double series = c[0] + t2 * (c[1] + t2 * (c[2] + t2 * (c[3] + t2 * c[4])));
   return exponent + t * series;
 }
 
@@ -83,11 +83,25 @@ class AlbedoCache {
       return a + w * (bilinear(l0 + 1, x_m, y_m) - a);
     }
 
+    // albedo() at four points (x_m[k], y_m[k]) with footprints footprint_m[k]: in AVX2 lanes
+    // where the CPU has them and the four blend the same two levels and read one tile of each,
+    // else one by one; the same values either way.
+    void albedoFour(const double* x_m, const double* y_m, const double* footprint_m,
+                    double* albedo);
+
    private:
     struct Current {
       int64_t tile_x = 0, tile_y = 0;
       std::shared_ptr<const std::vector<float>> texels;  // null before the first lookup
     };
+    // The texels of a tile, fetched from the cache unless it is the level's last one.
+    const float* tileTexels(int level, int64_t tile_x, int64_t tile_y) {
+      Current& current = current_[level];
+      if (!current.texels || current.tile_x != tile_x || current.tile_y != tile_y) {
+        current = {tile_x, tile_y, cache_.tile(level, tile_x, tile_y)};
+      }
+      return current.texels->data();
+    }
     // Inline: rendering calls it twice per sample.
     double bilinear(int level, double x_m, double y_m) {
       const double inv_texel = cache_.inv_texel_m_[level];
@@ -97,13 +111,8 @@ class AlbedoCache {
       const float au = static_cast<float>(u - static_cast<double>(iu));
       const float av = static_cast<float>(v - static_cast<double>(iv));
       // Floor division by the tile size, also for negative indices (arithmetic shift).
-      const int64_t tile_x = iu >> kTileShift, tile_y = iv >> kTileShift;
-      Current& current = current_[level];
-      if (!current.texels || current.tile_x != tile_x || current.tile_y != tile_y) {
-        current = {tile_x, tile_y, cache_.tile(level, tile_x, tile_y)};
-      }
-      const float* r0 =
-          current.texels->data() + (iv & (kTileTexels - 1)) * kStride + (iu & (kTileTexels - 1));
+      const float* r0 = tileTexels(level, iu >> kTileShift, iv >> kTileShift) +
+                        (iv & (kTileTexels - 1)) * kStride + (iu & (kTileTexels - 1));
       const float* r1 = r0 + kStride;
       return detail::bilerp(r0[0], r0[1], r1[0], r1[1], au, av);
     }
@@ -127,6 +136,7 @@ class AlbedoCache {
 
   const Scene& scene_;
   double inv_texel_m_[kLevels];
+  bool four_lanes_ = false;  // Reader::albedoFour in AVX2 lanes
   size_t max_tiles_;
   mutable std::mutex mutex_;
   mutable std::unordered_map<uint64_t, Tile> tiles_;
@@ -143,6 +153,14 @@ class AlbedoSampler {
   }
   double operator()(double x_m, double y_m, double footprint_m) {
     return reader_ ? reader_->albedo(x_m, y_m, footprint_m) : scene_.albedo(x_m, y_m, footprint_m);
+  }
+  // The same at four points (AlbedoCache::Reader::albedoFour).
+  void four(const double* x_m, const double* y_m, const double* footprint_m, double* albedo) {
+    if (reader_) {
+      reader_->albedoFour(x_m, y_m, footprint_m, albedo);
+    } else {
+      for (int k = 0; k < 4; ++k) albedo[k] = scene_.albedo(x_m[k], y_m[k], footprint_m[k]);
+    }
   }
 
  private:

@@ -295,8 +295,19 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
           x_m[u] = o_w[s].x() + t * d_w.x();
           y_m[u] = o_w[s].y() + t * d_w.y();
         }
-        for (u = 0; u < w; ++u) {
-          if (!(t_mid[u] < 0.0)) sum[u] += albedo(x_m[u], y_m[u], footprint_m[u]);
+        for (u = 0; u < w; u += 4) {
+          const int count = std::min(4, w - u);
+          const bool four = four_lanes_ && count == 4 && !(t_mid[u] < 0.0) &&
+                            !(t_mid[u + 1] < 0.0) && !(t_mid[u + 2] < 0.0) && !(t_mid[u + 3] < 0.0);
+          if (four) {
+            double a[4];
+            albedo.four(&x_m[u], &y_m[u], &footprint_m[u], a);
+            for (int k = 0; k < 4; ++k) sum[u + k] += a[k];
+            continue;
+          }
+          for (int k = u; k < u + count; ++k) {
+            if (!(t_mid[k] < 0.0)) sum[k] += albedo(x_m[k], y_m[k], footprint_m[k]);
+          }
         }
       }
       const SensorPass sensor{sum.data(),

@@ -75,9 +75,9 @@ class CameraRenderer {
                    uint64_t noise_seed) const;
 
   const CameraModel& model() const { return model_; }
-  // Whether the footprint and sensor passes of a row take four pixels at once in AVX2 lanes:
-  // by default on an x86-64 CPU with AVX2. Either way the images are the same to the byte;
-  // the switch is for tests and benchmarks.
+  // Whether the footprint, albedo (through a cache) and sensor passes of a row take four
+  // pixels at once in AVX2 lanes: by default on an x86-64 CPU with AVX2. Either way the images
+  // are the same to the byte; the switch is for tests and benchmarks.
   bool rendersFourPixelsAtOnce() const { return four_lanes_; }
   void setRendersFourPixelsAtOnce(bool on);
 

@@ -68,6 +68,39 @@ TEST(AlbedoCache, InterpolatesWithinAndBetweenLevels) {
   EXPECT_NEAR(reader.albedo(x_m, y_m, 1e6), reader.albedo(x_m, y_m, top_m), 1e-7);
 }
 
+// Four lookups at once return what four single lookups do, to the bit: groups within one tile
+// (the lanes), across tile edges and level boundaries, beside both ends of the pyramid and at
+// negative coordinates (the single lookups).
+TEST(AlbedoCache, FourLookupsAreTheSingleOnes) {
+  const auto scene = helipad();
+  const AlbedoCache cache(*scene, 64 << 20);
+  AlbedoCache::Reader four_reader(cache), single_reader(cache);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int compared = 0;
+  for (const double log2_footprint :
+       {-14.0, -12.0, -11.5, -7.0, -6.3, -6.0, 0.5, 10.9, 11.0, 12.0}) {
+    for (int group = 0; group < 200; ++group) {
+      // Neighbouring pixels: a start anywhere within +-40 m, steps of about a footprint.
+      const double footprint = std::exp2(log2_footprint);
+      double x[4], y[4], fp[4], albedo[4];
+      const double x0 = 80.0 * (unit(rng) - 0.5), y0 = 80.0 * (unit(rng) - 0.5);
+      for (int k = 0; k < 4; ++k) {
+        x[k] = x0 + k * footprint * (0.5 + unit(rng));
+        y[k] = y0 + k * footprint * (unit(rng) - 0.5);
+        fp[k] = footprint * std::exp2(0.02 * (unit(rng) - 0.5));
+      }
+      four_reader.albedoFour(x, y, fp, albedo);
+      for (int k = 0; k < 4; ++k) {
+        EXPECT_EQ(albedo[k], single_reader.albedo(x[k], y[k], fp[k]))
+            << "footprint 2^" << log2_footprint << " group " << group << " point " << k;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 8000);
+}
+
 // A cache much smaller than the ground looked up evicts tiles, stays within its size and
 // returns the same values as one that keeps everything.
 TEST(AlbedoCache, EvictionKeepsTheSizeAndTheValues) {
