@@ -177,8 +177,8 @@ HVIO_SIM_AVX2_TARGET void planFourRays(const MipTexture& heights, double max_hei
 // integer-valued doubles, exact below 2^53). The lanes walk their cells together until every
 // ray has met the surface or the ground. An entry from code built for any x86-64.
 HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights, const cv::Mat4f& cells,
-                                                const Heightfield::March* marches, const Vec3& o_w,
-                                                const Vec3* d_w, double* t) {
+                                                double highest_m, const Heightfield::March* marches,
+                                                const Vec3& o_w, const Vec3* d_w, double* t) {
   const MipTexture::LevelTexels level = heights.levelTexels(marches[0].level);
   const CellFrame frame(heights, level, o_w);
   const cv::Vec4f* records = cells.ptr<cv::Vec4f>();
@@ -198,8 +198,9 @@ HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights, const
       per_m);
   const __m256d x0 = _mm256_set1_pd(frame.x0), y0 = _mm256_set1_pd(frame.y0);
   const __m256d oz = _mm256_set1_pd(o_w.z());
-  const __m256d t_top =
-      _mm256_setr_pd(marches[0].t_top, marches[1].t_top, marches[2].t_top, marches[3].t_top);
+  const __m256d t_top = _mm256_max_pd(
+      _mm256_div_pd(_mm256_sub_pd(oz, _mm256_set1_pd(highest_m)), _mm256_xor_pd(dz, sign)),
+      _mm256_setr_pd(marches[0].t_top, marches[1].t_top, marches[2].t_top, marches[3].t_top));
   const __m256d t_bottom = _mm256_setr_pd(marches[0].t_bottom, marches[1].t_bottom,
                                           marches[2].t_bottom, marches[3].t_bottom);
   // The scalar walk's int64 cell (converted to double, so +0 for a cell 0: hence the + 0).
@@ -309,6 +310,7 @@ Heightfield::Heightfield(MipTexture heights, double max_height_m, ReliefIntersec
     const MipTexture::LevelTexels level = heights_.levelTexels(l);
     const int size = level.mask + 1;
     cv::Mat4f& cells = cells_.emplace_back(size, size);
+    float& highest = highest_m_.emplace_back(0.0f);
     for (int r0 = 0; r0 < size; ++r0) {
       const float* row0 = level.texels + static_cast<ptrdiff_t>(r0) * level.row_stride;
       const float* row1 =
@@ -316,6 +318,7 @@ Heightfield::Heightfield(MipTexture heights, double max_height_m, ReliefIntersec
       for (int c0 = 0; c0 < size; ++c0) {
         const int c1 = (c0 + 1) & level.mask;
         cells(r0, c0) = cv::Vec4f(row0[c0], row0[c1], row1[c0], row1[c1]);
+        highest = std::max(highest, row0[c0]);
       }
     }
   }
@@ -383,8 +386,9 @@ double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec
   // crosses in order. Over a cell with corner heights h00, h10, h01, h11 the surface is
   // h00 + a ha + b hb + a b hab at the fractions (a, b), so the ray's height above it is a
   // quadratic in the range, whose first root in the cell is the hit. The walk visits every
-  // cell the ray passes over inside the slab: its cost grows with the ray's horizontal run
-  // there (0.2 m / tan(elevation) over the level's texel), unbounded towards the horizon.
+  // cell the ray passes over inside the slab below the level's highest texel: its cost grows
+  // with the ray's horizontal run there (up to 0.2 m / tan(elevation) over the level's texel),
+  // unbounded towards the horizon.
   // firstCrossingFourRays does this arithmetic in four lanes: change both together.
   const MipTexture::LevelTexels level = heights_.levelTexels(march.level);
   const cv::Mat4f& cells = cells_[march.level];
@@ -394,15 +398,17 @@ double Heightfield::firstCrossing(const March& march, const Vec3& o_w, const Vec
   const double dx = (place.cos * d_w.x() + place.sin * d_w.y()) * frame.per_m;
   const double dy = (-place.sin * d_w.x() + place.cos * d_w.y()) * frame.per_m;
   const double inf = std::numeric_limits<double>::infinity();
-  int64_t ix = detail::floorToInt(x0 + march.t_top * dx);
-  int64_t iy = detail::floorToInt(y0 + march.t_top * dy);
+  // The ray is above the level's highest texel, and so above every cell, until t_start.
+  const double t_start = std::max(march.t_top, (o_w.z() - highest_m_[march.level]) / -d_w.z());
+  int64_t ix = detail::floorToInt(x0 + t_start * dx);
+  int64_t iy = detail::floorToInt(y0 + t_start * dy);
   // Ranges at which the track enters the next column and the next row of cells.
   const int step_x = dx > 0.0 ? 1 : -1, step_y = dy > 0.0 ? 1 : -1;
   double t_next_x = dx != 0.0 ? (static_cast<double>(ix + (dx > 0.0)) - x0) / dx : inf;
   double t_next_y = dy != 0.0 ? (static_cast<double>(iy + (dy > 0.0)) - y0) / dy : inf;
   const double t_cell_x = dx != 0.0 ? std::abs(1.0 / dx) : inf;
   const double t_cell_y = dy != 0.0 ? std::abs(1.0 / dy) : inf;
-  for (double t_in = march.t_top;;) {
+  for (double t_in = t_start;;) {
     const double t_out = std::min({t_next_x, t_next_y, march.t_bottom});
     const cv::Vec4f& corners =
         cells(static_cast<int>(iy & level.mask), static_cast<int>(ix & level.mask));
@@ -470,7 +476,8 @@ size_t Heightfield::intersectAll(const Vec3& o_w, const Vec3* d_w, const double*
                             marches[3].level == marches[0].level;
       if (together) {
         if (mode_ == ReliefIntersection::kExact) {
-          firstCrossingFourRays(heights_, cells_[marches[0].level], marches, o_w, d_w + i, t + i);
+          firstCrossingFourRays(heights_, cells_[marches[0].level], highest_m_[marches[0].level],
+                                marches, o_w, d_w + i, t + i);
         } else {
           marchFourRays(heights_, marches, o_w, d_w + i, t + i);
         }

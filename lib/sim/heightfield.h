@@ -65,6 +65,7 @@ class Heightfield {
   // aligned load instead of four scattered ones, at four times the heights' memory (85 MB for
   // the lawn's 2048^2 texels).
   std::vector<cv::Mat4f> cells_;
+  std::vector<float> highest_m_;  // kExact: the highest texel of each level
   double max_height_m_;
   ReliefIntersection mode_;
   bool four_lanes_;
