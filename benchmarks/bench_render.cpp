@@ -32,16 +32,18 @@ struct Setup {
 
 // cached: through an AlbedoCache shared by both cameras and kept across iterations, as
 // hvio simulate renders; the rig moves 5 cm per iteration, so the cache also fills.
+// four_lanes: the renderer's passes four pixels at a time where the CPU can (the default).
 void renderPair(benchmark::State& state, SceneType type, double height_m, double speed_mps,
-                bool cached = false) {
+                bool cached = false, bool four_lanes = true) {
   const Setup setup(type);
   const AlbedoCache cache(*setup.scene, 256 << 20);
   const Illumination illumination(setup.params.illumination, 1);
-  const CameraRenderer left(setup.calib.cam0.model, setup.params.render, 1.0);
-  const CameraRenderer right(setup.calib.cam1.model, setup.params.render, 0.96);
+  CameraRenderer left(setup.calib.cam0.model, setup.params.render, 1.0);
+  CameraRenderer right(setup.calib.cam1.model, setup.params.render, 0.96);
+  left.setRendersFourPixelsAtOnce(four_lanes);
+  right.setRendersFourPixelsAtOnce(four_lanes);
   const double exposure_s = setup.params.render.exposure_ms * 1e-3;
-  int frame = 0;
-  for (auto _ : state) {
+  auto render_pair = [&](int frame) {
     for (const auto* cam : {&left, &right}) {
       const SE3& T_b_c = cam == &left ? setup.calib.cam0.T_b_c : setup.calib.cam1.T_b_c;
       const Vec3 p_begin(0.05 * frame, 0.0, height_m);
@@ -57,6 +59,13 @@ void renderPair(benchmark::State& state, SceneType type, double height_m, double
       benchmark::DoNotOptimize(cam->render(*setup.scene, cached ? &cache : nullptr, illumination,
                                            poses, 0.05 * frame, frame));
     }
+  };
+  // The first pair fills the cache with the tiles in view; drawn before the timed loop, so that
+  // the figure is the steady state (each iteration's 5 cm bring a strip of new tiles).
+  if (cached) render_pair(-1);
+  int frame = 0;
+  for (auto _ : state) {
+    render_pair(frame);
     ++frame;
   }
   state.counters["frames_per_s"] = benchmark::Counter(frame, benchmark::Counter::kIsRate);
@@ -86,6 +95,10 @@ void renderLawnRestCached(benchmark::State& state) {
 }
 void renderLawnHover5mCached(benchmark::State& state) {
   renderPair(state, SceneType::kLawn, 5.0, 0.0, true);
+}
+// The same with the renderer's passes one pixel at a time: the ratio of the lanes in one run.
+void renderLawnHover5mCachedOnePixel(benchmark::State& state) {
+  renderPair(state, SceneType::kLawn, 5.0, 0.0, true, false);
 }
 
 // The lawn's intersection alone (about a third of a lawn frame): every pixel ray of cam0
@@ -218,6 +231,7 @@ BENCHMARK(renderHelipadHover5mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderAsphaltFlight10mCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderLawnRestCached)->Unit(benchmark::kMillisecond);
 BENCHMARK(renderLawnHover5mCached)->Unit(benchmark::kMillisecond);
+BENCHMARK(renderLawnHover5mCachedOnePixel)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectRowsHover6m)->Unit(benchmark::kMillisecond);
 BENCHMARK(lawnIntersectExactHover6m)->Unit(benchmark::kMillisecond);
