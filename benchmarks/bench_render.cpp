@@ -32,7 +32,8 @@ struct Setup {
 
 // cached: through an AlbedoCache shared by both cameras and kept across iterations, as
 // hvio simulate renders; the rig moves 5 cm per iteration, so the cache also fills.
-// four_lanes: the renderer's passes four pixels at a time where the CPU can (the default).
+// four_lanes: the renderer's passes take four pixels at a time where the CPU can (the
+// default); the heightfield casts its rays four at a time either way.
 void renderPair(benchmark::State& state, SceneType type, double height_m, double speed_mps,
                 bool cached = false, bool four_lanes = true) {
   const Setup setup(type);

@@ -135,7 +135,7 @@ AlbedoCache::AlbedoCache(const Scene& scene, size_t max_bytes)
 #endif
 }
 
-void AlbedoCache::Reader::albedoFour(const double* x_m, const double* y_m,
+bool AlbedoCache::Reader::albedoFour(const double* x_m, const double* y_m,
                                      const double* footprint_m, double* albedo) {
 #ifdef HVIO_SIM_AVX2
   FourLookups plan;
@@ -145,10 +145,11 @@ void AlbedoCache::Reader::albedoFour(const double* x_m, const double* y_m,
       tiles[k] = tileTexels(plan.level + k, plan.texels[k].tile_x, plan.texels[k].tile_y);
     }
     readFourLookups(plan, tiles, albedo);
-    return;
+    return true;
   }
 #endif
   for (int k = 0; k < 4; ++k) albedo[k] = this->albedo(x_m[k], y_m[k], footprint_m[k]);
+  return false;
 }
 
 size_t AlbedoCache::tileCount() const {

@@ -84,9 +84,9 @@ class AlbedoCache {
     }
 
     // albedo() at four points (x_m[k], y_m[k]) with footprints footprint_m[k]: in AVX2 lanes
-    // where the CPU has them and the four blend the same two levels and read one tile of each,
-    // else one by one; the same values either way.
-    void albedoFour(const double* x_m, const double* y_m, const double* footprint_m,
+    // where the cache looksUpFourAtOnce() and the four blend the same two levels and read one
+    // tile of each, else one by one; the same values either way. Returns whether in lanes.
+    bool albedoFour(const double* x_m, const double* y_m, const double* footprint_m,
                     double* albedo);
 
    private:
@@ -94,7 +94,7 @@ class AlbedoCache {
       int64_t tile_x = 0, tile_y = 0;
       std::shared_ptr<const std::vector<float>> texels;  // null before the first lookup
     };
-    // The texels of a tile, fetched from the cache unless it is the level's last one.
+    // The texels of a tile, fetched from the cache unless it is the tile the level read last.
     const float* tileTexels(int level, int64_t tile_x, int64_t tile_y) {
       Current& current = current_[level];
       if (!current.texels || current.tile_x != tile_x || current.tile_y != tile_y) {
@@ -121,6 +121,8 @@ class AlbedoCache {
     Current current_[kLevels];
   };
 
+  // On an x86-64 build by GCC or Clang on a CPU with AVX2 (Reader::albedoFour).
+  bool looksUpFourAtOnce() const { return four_lanes_; }
   size_t tileCount() const;
   size_t evictedTiles() const;
 

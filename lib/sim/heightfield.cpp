@@ -198,14 +198,14 @@ HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights, const
       per_m);
   const __m256d x0 = _mm256_set1_pd(frame.x0), y0 = _mm256_set1_pd(frame.y0);
   const __m256d oz = _mm256_set1_pd(o_w.z());
-  const __m256d t_top = _mm256_max_pd(
+  const __m256d t_start = _mm256_max_pd(
       _mm256_div_pd(_mm256_sub_pd(oz, _mm256_set1_pd(highest_m)), _mm256_xor_pd(dz, sign)),
       _mm256_setr_pd(marches[0].t_top, marches[1].t_top, marches[2].t_top, marches[3].t_top));
   const __m256d t_bottom = _mm256_setr_pd(marches[0].t_bottom, marches[1].t_bottom,
                                           marches[2].t_bottom, marches[3].t_bottom);
   // The scalar walk's int64 cell (converted to double, so +0 for a cell 0: hence the + 0).
-  __m256d ix = _mm256_add_pd(_mm256_floor_pd(_mm256_add_pd(x0, _mm256_mul_pd(t_top, dx))), zero);
-  __m256d iy = _mm256_add_pd(_mm256_floor_pd(_mm256_add_pd(y0, _mm256_mul_pd(t_top, dy))), zero);
+  __m256d ix = _mm256_add_pd(_mm256_floor_pd(_mm256_add_pd(x0, _mm256_mul_pd(t_start, dx))), zero);
+  __m256d iy = _mm256_add_pd(_mm256_floor_pd(_mm256_add_pd(y0, _mm256_mul_pd(t_start, dy))), zero);
   const __m256d right = _mm256_cmp_pd(dx, zero, _CMP_GT_OQ);
   const __m256d up = _mm256_cmp_pd(dy, zero, _CMP_GT_OQ);
   const __m256d step_x = _mm256_blendv_pd(_mm256_set1_pd(-1.0), one, right);
@@ -220,7 +220,7 @@ HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights, const
       moves_y);
   const __m256d t_cell_x = _mm256_blendv_pd(inf, avx2::abs(_mm256_div_pd(one, dx)), moves_x);
   const __m256d t_cell_y = _mm256_blendv_pd(inf, avx2::abs(_mm256_div_pd(one, dy)), moves_y);
-  __m256d t_in = t_top, result = zero;
+  __m256d t_in = t_start, result = zero;
   __m256d open = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
   for (;;) {
     const __m256d t_out = _mm256_min_pd(t_bottom, _mm256_min_pd(t_next_y, t_next_x));
@@ -229,8 +229,8 @@ HVIO_SIM_AVX2_TARGET void firstCrossingFourRays(const MipTexture& heights, const
     _mm_store_si128(reinterpret_cast<__m128i*>(cell),
                     _mm_add_epi32(_mm_mullo_epi32(cell_y, cells_per_row), cell_x));
     // Lane k's corners in row k, transposed: corner j of the four lanes in row j.
-    __m128 c00 = _mm_load_ps(records[cell[0]].val), c10 = _mm_load_ps(records[cell[1]].val);
-    __m128 c01 = _mm_load_ps(records[cell[2]].val), c11 = _mm_load_ps(records[cell[3]].val);
+    __m128 c00 = _mm_loadu_ps(records[cell[0]].val), c10 = _mm_loadu_ps(records[cell[1]].val);
+    __m128 c01 = _mm_loadu_ps(records[cell[2]].val), c11 = _mm_loadu_ps(records[cell[3]].val);
     _MM_TRANSPOSE4_PS(c00, c10, c01, c11);
     const __m256d h00 = _mm256_cvtps_pd(c00), h10 = _mm256_cvtps_pd(c10);
     const __m256d h01 = _mm256_cvtps_pd(c01), h11 = _mm256_cvtps_pd(c11);
@@ -306,19 +306,21 @@ HVIO_SIM_AVX2_TARGET void marchFourRays(const MipTexture& heights,
 Heightfield::Heightfield(MipTexture heights, double max_height_m, ReliefIntersection mode)
     : heights_(std::move(heights)), max_height_m_(max_height_m), mode_(mode), four_lanes_(false) {
   if (heights_.levelCount() == 0) throw std::invalid_argument("heightfield without heights");
-  for (int l = 0; mode_ == ReliefIntersection::kExact && l < heights_.levelCount(); ++l) {
-    const MipTexture::LevelTexels level = heights_.levelTexels(l);
-    const int size = level.mask + 1;
-    cv::Mat4f& cells = cells_.emplace_back(size, size);
-    float& highest = highest_m_.emplace_back(0.0f);
-    for (int r0 = 0; r0 < size; ++r0) {
-      const float* row0 = level.texels + static_cast<ptrdiff_t>(r0) * level.row_stride;
-      const float* row1 =
-          level.texels + static_cast<ptrdiff_t>((r0 + 1) & level.mask) * level.row_stride;
-      for (int c0 = 0; c0 < size; ++c0) {
-        const int c1 = (c0 + 1) & level.mask;
-        cells(r0, c0) = cv::Vec4f(row0[c0], row0[c1], row1[c0], row1[c1]);
-        highest = std::max(highest, row0[c0]);
+  if (mode_ == ReliefIntersection::kExact) {
+    for (int l = 0; l < heights_.levelCount(); ++l) {
+      const MipTexture::LevelTexels level = heights_.levelTexels(l);
+      const int size = level.mask + 1;
+      cv::Mat4f& cells = cells_.emplace_back(size, size);
+      float& highest = highest_m_.emplace_back(0.0f);
+      for (int r0 = 0; r0 < size; ++r0) {
+        const float* row0 = level.texels + static_cast<ptrdiff_t>(r0) * level.row_stride;
+        const float* row1 =
+            level.texels + static_cast<ptrdiff_t>((r0 + 1) & level.mask) * level.row_stride;
+        for (int c0 = 0; c0 < size; ++c0) {
+          const int c1 = (c0 + 1) & level.mask;
+          cells(r0, c0) = cv::Vec4f(row0[c0], row0[c1], row1[c0], row1[c1]);
+          highest = std::max(highest, row0[c0]);
+        }
       }
     }
   }

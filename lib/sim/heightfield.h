@@ -45,7 +45,8 @@ class Heightfield {
 
   // One ray's march: the heights of mip level `level` sampled at t_top + i dt for
   // i = 0..steps (dt = (t_bottom - t_top) / steps; the ray meets z = 0 at t_bottom). kExact
-  // reads the same level between t_top and t_bottom.
+  // walks the cells of the same level, from where the ray comes down to the level's highest
+  // texel (t_top at the latest) to t_bottom.
   struct March {
     double t_top, t_bottom, dt;
     int steps, level;
@@ -65,7 +66,9 @@ class Heightfield {
   // aligned load instead of four scattered ones, at four times the heights' memory (85 MB for
   // the lawn's 2048^2 texels).
   std::vector<cv::Mat4f> cells_;
-  std::vector<float> highest_m_;  // kExact: the highest texel of each level
+  // kExact: the highest texel of each level, at least 0, so that a walk starting where the ray
+  // comes down to it starts before the ground.
+  std::vector<float> highest_m_;
   double max_height_m_;
   ReliefIntersection mode_;
   bool four_lanes_;

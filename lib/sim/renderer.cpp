@@ -16,6 +16,7 @@ namespace {
 constexpr int kCloudTextureSize = 256;
 constexpr double kMissAlbedo = 0.5;  // a ray that never meets the ground (not in our scenes)
 constexpr int kShadowStepPx = 8;
+static_assert(kShadowStepPx % 4 == 0, "sensorFourPixels: four pixels share a shadow sample");
 
 // What the footprint pass of a row needs at the middle pose (CameraRenderer::render).
 struct FootprintPass {

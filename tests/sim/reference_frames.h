@@ -21,6 +21,7 @@ struct ReferenceFrame {
   double t_s;  // mid-exposure time of the left image
   // lawn.intersection: the references were drawn by the march (the default until 2026-12-17).
   std::string lawn_intersection = "march";
+  int width_px = 320;  // the stored frames' width (height 200)
 };
 
 // Fast motion close to the lawn (4 blur poses), a helipad flight leg, asphalt at hover, the
@@ -53,8 +54,9 @@ inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached =
                                       bool four_lanes = true) {
   const sim::SimParams params =
       loadScenario("configs/sim/" + frame.scenario + ".yaml",
-                   {"camera.width=320", "camera.height=200", "scene_texture.size=512",
-                    "scene=" + frame.scene, "lawn.intersection=" + frame.lawn_intersection});
+                   {"camera.width=" + std::to_string(frame.width_px), "camera.height=200",
+                    "scene_texture.size=512", "scene=" + frame.scene,
+                    "lawn.intersection=" + frame.lawn_intersection});
   const Calibration calib = sim::makeCalibration(params);
   const auto scene = sim::makeScene(params);
   const sim::Trajectory trajectory = sim::makeTrajectory(params, *scene);

@@ -69,15 +69,15 @@ TEST(AlbedoCache, InterpolatesWithinAndBetweenLevels) {
 }
 
 // Four lookups at once return what four single lookups do, to the bit: groups within one tile
-// (the lanes), across tile edges and level boundaries, beside both ends of the pyramid and at
-// negative coordinates (the single lookups).
+// (the lanes, also at negative coordinates and beside tile edges), across tile edges and level
+// boundaries and beyond both ends of the pyramid (one by one).
 TEST(AlbedoCache, FourLookupsAreTheSingleOnes) {
   const auto scene = helipad();
   const AlbedoCache cache(*scene, 64 << 20);
   AlbedoCache::Reader four_reader(cache), single_reader(cache);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  int compared = 0;
+  int in_lanes = 0, groups = 0;
   for (const double log2_footprint :
        {-14.0, -12.0, -11.5, -7.0, -6.3, -6.0, 0.5, 10.9, 11.0, 12.0}) {
     for (int group = 0; group < 200; ++group) {
@@ -90,15 +90,22 @@ TEST(AlbedoCache, FourLookupsAreTheSingleOnes) {
         y[k] = y0 + k * footprint * (unit(rng) - 0.5);
         fp[k] = footprint * std::exp2(0.02 * (unit(rng) - 0.5));
       }
-      four_reader.albedoFour(x, y, fp, albedo);
+      in_lanes += four_reader.albedoFour(x, y, fp, albedo) ? 1 : 0;
+      ++groups;
       for (int k = 0; k < 4; ++k) {
         EXPECT_EQ(albedo[k], single_reader.albedo(x[k], y[k], fp[k]))
             << "footprint 2^" << log2_footprint << " group " << group << " point " << k;
-        ++compared;
       }
     }
   }
-  EXPECT_EQ(compared, 8000);
+  // Four of the ten footprints lie inside the pyramid away from a level boundary; their groups,
+  // mostly within one tile, take the lanes (591 of the 2000 groups on an AVX2 CPU); none
+  // without AVX2.
+  if (cache.looksUpFourAtOnce()) {
+    EXPECT_GT(in_lanes, groups / 4);
+  } else {
+    EXPECT_EQ(in_lanes, 0);
+  }
 }
 
 // A cache much smaller than the ground looked up evicts tiles, stays within its size and

@@ -287,12 +287,17 @@ TEST(Renderer, DrawsTheCachedFramesAsBefore) {
 }
 
 // The passes in AVX2 lanes do the scalar arithmetic: the same bytes, with and without the cache
-// (the frames hold blur poses, noise, defocus and both lawn intersections).
+// (the frames hold blur poses, noise, defocus and both lawn intersections; one 322 pixels wide
+// ends its rows with two pixels outside the lanes).
 TEST(Renderer, FourPixelLanesDrawTheSameBytes) {
   const bool lanes =
       sim::CameraRenderer(CameraModel(), sim::CameraRenderParams(), 1.0).rendersFourPixelsAtOnce();
   if (!lanes) GTEST_SKIP() << "no AVX2 on this CPU: the scalar passes are the only ones";
-  for (const test::ReferenceFrame& frame : test::defaultRendererFrames()) {
+  std::vector<test::ReferenceFrame> frames = test::defaultRendererFrames();
+  frames.push_back(frames.back());
+  frames.back().name += "_322";
+  frames.back().width_px = 322;
+  for (const test::ReferenceFrame& frame : frames) {
     for (const bool cached : {false, true}) {
       const cv::Mat1b four = test::renderReferenceFrame(frame, cached, true);
       const cv::Mat1b one = test::renderReferenceFrame(frame, cached, false);
