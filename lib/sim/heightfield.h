@@ -46,7 +46,7 @@ class Heightfield {
   // One ray's march: the heights of mip level `level` sampled at t_top + i dt for
   // i = 0..steps (dt = (t_bottom - t_top) / steps; the ray meets z = 0 at t_bottom). kExact
   // walks the cells of the same level, from where the ray comes down to the level's highest
-  // texel (t_top at the latest) to t_bottom.
+  // texel (t_top at the earliest) to t_bottom.
   struct March {
     double t_top, t_bottom, dt;
     int steps, level;
@@ -63,7 +63,7 @@ class Heightfield {
   MipTexture heights_;
   // kExact: per level, the corner heights of each cell side by side, (h00, h10, h01, h11) of
   // the cell whose first corner is texel (c, r) at (r, c), wrapped. A walk reads a cell in one
-  // aligned load instead of four scattered ones, at four times the heights' memory (85 MB for
+  // load instead of four scattered ones, at four times the heights' memory (85 MB for
   // the lawn's 2048^2 texels).
   std::vector<cv::Mat4f> cells_;
   // kExact: the highest texel of each level, at least 0, so that a walk starting where the ray

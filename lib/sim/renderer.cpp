@@ -252,9 +252,9 @@ cv::Mat1b CameraRenderer::render(const Scene& scene, const AlbedoCache* albedo_c
         footprint_per_m[u] = pixel_angle_[row_begin + u];
       }
       scene.intersectAll(o_w[mid], d_w_mid.data(), footprint_per_m.data(), w, t_mid.data());
-      // In passes over the row: for each pose, where the pixels' rays meet the ground and
-      // their footprints there, then the albedo summed over the poses; last the sensor. (The
-      // passes alone measured no faster than one loop per pixel: lib/sim/README.md, Speed.)
+      // In passes over the row, so that each can take four pixels at once: for each pose, where
+      // the pixels' rays meet the ground and their footprints there, then the albedo summed
+      // over the poses; last the sensor.
       std::fill(sum.begin(), sum.end(), 0.0);
       const FootprintPass footprint_pass{d_w_mid.data(),
                                          t_mid.data(),

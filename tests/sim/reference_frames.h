@@ -49,7 +49,7 @@ inline std::vector<ReferenceFrame> defaultRendererFrames() {
 
 // cached: albedo through an AlbedoCache (the default, render.albedo_cache_mb > 0) instead of
 // the scene's per-sample albedo the references were drawn with. four_lanes: the renderer's
-// passes four pixels at once where the CPU can (the default).
+// passes take four pixels at once where the CPU can (the default).
 inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached = false,
                                       bool four_lanes = true) {
   const sim::SimParams params =
