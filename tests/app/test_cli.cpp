@@ -33,6 +33,38 @@ TEST(CompareScript, BadArgumentsExitWithTwo) {
   }
 }
 
+// scripts/test.sh takes --quick or nothing, and rejects anything else before it builds.
+TEST(TestScript, UnknownArgumentExitsWithTwo) {
+  const test::CliResult r = test::runCommand("bash scripts/test.sh --bogus");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("test.sh: unknown argument '--bogus'", 0), 0u) << r.err;
+}
+
+// scripts/check_layering.sh (run by CI) passes this tree and names each include against the
+// layering of DESIGN §1 in a tree that has them.
+TEST(LayeringScript, NamesEveryIncludeAgainstTheLayering) {
+  EXPECT_EQ(test::runCommand("bash scripts/check_layering.sh").exit_code, 0);
+  const test::TempDir tmp;
+  std::filesystem::create_directories(tmp / "lib/io");
+  std::filesystem::create_directories(tmp / "lib/sim");
+  std::filesystem::create_directories(tmp / "eval");
+  test::writeText(tmp / "lib/io/reader.cpp",
+                  "#include \"core/error.h\"\n#include \"backend/x.h\"\n");
+  test::writeText(tmp / "lib/sim/scene.h", "#include \"io/config.h\"\n");
+  test::writeText(tmp / "eval/plots.h", "#include <vector>\n#include \"sim/scene.h\"\n");
+  const test::CliResult r = test::runCommand("bash scripts/check_layering.sh " + tmp.path());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("lib/io/reader.cpp:2: io includes backend/"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("eval/plots.h:2: eval includes sim/"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("lib/sim/"), std::string::npos) << "sim may include io: " << r.err;
+  EXPECT_NE(r.err.find("2 include(s) against the layering"), std::string::npos) << r.err;
+}
+
+TEST(Demo, RejectsBadArguments) {
+  EXPECT_EQ(test::runHvio("demo --duration -3").exit_code, 2);
+  EXPECT_EQ(test::runHvio("demo --bogus").exit_code, 2);
+}
+
 TEST(Cli, BadUsageExitsWithTwo) {
   EXPECT_EQ(test::runHvio("").exit_code, 2);
   EXPECT_EQ(test::runHvio("frobnicate").exit_code, 2);

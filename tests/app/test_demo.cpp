@@ -23,10 +23,5 @@ TEST(Demo, SimulatesRunsBothSystemsAndPrintsTheComparison) {
   }
 }
 
-TEST(Demo, RejectsBadArguments) {
-  EXPECT_EQ(test::runHvio("demo --duration -3").exit_code, 2);
-  EXPECT_EQ(test::runHvio("demo --bogus").exit_code, 2);
-}
-
 }  // namespace
 }  // namespace hvio

@@ -6,7 +6,7 @@ hvio_add_test(test_imu_only_phase SOURCES test_imu_only_phase.cpp DEPENDS hvio::
 hvio_add_test(test_frontend_thread SOURCES test_frontend_thread.cpp DEPENDS hvio::estimator)
 hvio_add_test(test_configs SOURCES test_configs.cpp DEPENDS hvio::estimator)
 hvio_add_test(test_pipeline_sim SOURCES test_pipeline_sim.cpp
-  DEPENDS hvio::estimator hvio::eval hvio::sim)
+  DEPENDS hvio::estimator hvio::eval hvio::sim E2E SHARED_SUITES PipelineSim)
 hvio_add_test(test_failure_detection SOURCES test_failure_detection.cpp DEPENDS hvio::estimator)
 hvio_add_test(test_pipeline_recovery SOURCES test_pipeline_recovery.cpp
-  DEPENDS hvio::estimator hvio::eval hvio::sim)
+  DEPENDS hvio::estimator hvio::eval hvio::sim E2E SHARED_SUITES PipelineRecovery)
