@@ -5,7 +5,6 @@
 
 #include "apps/commands.h"
 #include "apps/progress.h"
-#include "io/config.h"
 #include "sim/simulate.h"
 
 namespace hvio::app {
@@ -34,11 +33,8 @@ void runSimulate(const SimulateOptions& options) {
 
 void simulateScenario(const std::string& scenario, const std::vector<std::string>& overrides,
                       const std::string& out_dir) {
-  const Config config = Config::fromFile(scenario, overrides);
-  const sim::SimParams params = sim::loadSimParams(config.root());
-  config.checkAllKeysUsed();
   Progress progress("simulate", "frames");
-  sim::simulate(params, out_dir, progress.callback());
+  sim::simulate(sim::loadScenario(scenario, overrides), out_dir, progress.callback());
 }
 
 void addSimulateCommand(CLI::App& app) {

@@ -9,13 +9,8 @@
 
 namespace hvio::app {
 
-// Thrown by a subcommand that exists in the interface but not yet in the implementation.
-struct NotImplemented {
-  const char* command;
-};
-
 void addSimulateCommand(CLI::App& app);
-// What `hvio simulate` does: scenario config + overrides -> ASL dataset in out_dir.
+// What `hvio simulate` does: scenario config + overrides -> ASL dataset in out_dir, with progress.
 void simulateScenario(const std::string& scenario, const std::vector<std::string>& overrides,
                       const std::string& out_dir);
 void addRunCommand(CLI::App& app);

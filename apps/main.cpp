@@ -3,12 +3,14 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "apps/commands.h"
 #include "core/error.h"
+#include "core/version.h"
 
 int main(int argc, char** argv) {
   // Logs go to stderr; stdout is for results (tables, paths).
@@ -17,7 +19,7 @@ int main(int argc, char** argv) {
 
   CLI::App app{"hvio: homography-initialized stereo VIO for a downward-looking MAV camera"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hvio 0.1.0");
+  app.set_version_flag("--version", std::string("hvio ") + hvio::kVersion);
   bool verbose = false;
   bool quiet = false;
   app.add_flag("-v,--verbose", verbose, "debug logging");
@@ -41,9 +43,6 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const hvio::InputError& e) {
     std::cerr << "hvio: error: " << e.what() << "\n";
-    return 2;
-  } catch (const hvio::app::NotImplemented& e) {
-    std::cerr << "hvio " << e.command << ": not implemented yet\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "hvio: failed: " << e.what() << "\n";

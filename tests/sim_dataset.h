@@ -6,19 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "io/config.h"
 #include "sim/simulate.h"
 
 namespace hvio::test {
-
-// The scenario file's parameters with the overrides applied; every key must be known.
-inline sim::SimParams loadScenario(const std::string& path,
-                                   const std::vector<std::string>& overrides) {
-  const Config config = Config::fromFile(path, overrides);
-  sim::SimParams params = sim::loadSimParams(config.root());
-  config.checkAllKeysUsed();
-  return params;
-}
 
 enum class Renderer {
   kReference,  // render.albedo_cache_mb=0: the scene's albedo at every sample
@@ -39,7 +29,7 @@ inline sim::SimParams simulateDataset(const std::string& scenario,
     }
   }
   if (renderer == Renderer::kReference) overrides.push_back("render.albedo_cache_mb=0");
-  const sim::SimParams params = loadScenario(scenario, overrides);
+  const sim::SimParams params = sim::loadScenario(scenario, overrides);
   sim::simulate(params, dir);
   return params;
 }

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/time.h"
+#include "core/version.h"
 #include "estimator/failure_detection.h"
 #include "io/asl_files.h"
 #include "io/atomic_file.h"
@@ -20,8 +21,6 @@ constexpr const char* kRunKind = "run";
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr const char* kVersion = "0.1.0";
 
 // A YAML scalar as the JSON value it reads as: bool, integer, number, else string.
 Json scalarToJson(const YAML::Node& node) {

@@ -273,6 +273,13 @@ SimParams loadSimParams(const ConfigSection& root) {
   return p;
 }
 
+SimParams loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  const Config config = Config::fromFile(path, overrides);
+  SimParams params = loadSimParams(config.root());
+  config.checkAllKeysUsed();
+  return params;
+}
+
 Calibration makeCalibration(const SimParams& params) {
   const StereoRigParams& rig = params.rig;
   // Downward camera: x_c = -y_b (right), y_c = -x_b (image down = backwards), z_c = -z_b.

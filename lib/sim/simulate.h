@@ -60,6 +60,9 @@ struct SimParams {
 // Reads the whole scenario config (keys documented in lib/sim/README.md); InputError naming
 // the key for any invalid value.
 SimParams loadSimParams(const ConfigSection& root);
+// The scenario file's parameters with the overrides (`key=value`) applied; an unknown key is an
+// InputError too (what `hvio simulate` reads).
+SimParams loadScenario(const std::string& path, const std::vector<std::string>& overrides);
 
 // Sensor calibration of the simulated rig as written to the sensor.yaml files.
 Calibration makeCalibration(const SimParams& params);

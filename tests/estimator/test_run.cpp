@@ -73,7 +73,7 @@ TEST_F(RunTest, WritesEveryOutput) {
   EXPECT_EQ(rows, info_.frames);
 
   const YAML::Node json = YAML::LoadFile(run + "/run.json");
-  EXPECT_EQ(json["version"].as<std::string>(), "0.1.0");
+  EXPECT_EQ(json["version"].as<std::string>(), HVIO_PROJECT_VERSION);
   EXPECT_EQ(json["dataset"].as<std::string>(), dataset());
   EXPECT_EQ(json["config"]["estimator"]["init"]["method"].as<std::string>(), "homography");
   ASSERT_EQ(json["phases"].size(), 1u);

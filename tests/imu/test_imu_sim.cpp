@@ -27,7 +27,7 @@ struct SimImu {
 };
 
 SimImu simulateImu(bool noise, double duration_s) {
-  sim::SimParams params = test::loadScenario("configs/sim/vertical_takeoff.yaml", {"seed=3"});
+  sim::SimParams params = sim::loadScenario("configs/sim/vertical_takeoff.yaml", {"seed=3"});
   params.imu.noise = noise;
   const std::unique_ptr<sim::Scene> scene = sim::makeScene(params);
   const sim::Trajectory trajectory = sim::makeTrajectory(params, *scene);

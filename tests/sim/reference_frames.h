@@ -53,10 +53,10 @@ inline std::vector<ReferenceFrame> defaultRendererFrames() {
 inline cv::Mat1b renderReferenceFrame(const ReferenceFrame& frame, bool cached = false,
                                       bool four_lanes = true) {
   const sim::SimParams params =
-      loadScenario("configs/sim/" + frame.scenario + ".yaml",
-                   {"camera.width=" + std::to_string(frame.width_px), "camera.height=200",
-                    "scene_texture.size=512", "scene=" + frame.scene,
-                    "lawn.intersection=" + frame.lawn_intersection});
+      sim::loadScenario("configs/sim/" + frame.scenario + ".yaml",
+                        {"camera.width=" + std::to_string(frame.width_px), "camera.height=200",
+                         "scene_texture.size=512", "scene=" + frame.scene,
+                         "lawn.intersection=" + frame.lawn_intersection});
   const Calibration calib = sim::makeCalibration(params);
   const auto scene = sim::makeScene(params);
   const sim::Trajectory trajectory = sim::makeTrajectory(params, *scene);

@@ -18,18 +18,18 @@ namespace fs = std::filesystem;
 
 TEST(SimParams, ScenariosLoadWithEveryKeyUsed) {
   for (const char* name : {"vertical_takeoff", "oblique_takeoff", "long_flight"}) {
-    const SimParams p = test::loadScenario(std::string("configs/sim/") + name + ".yaml", {});
+    const SimParams p = sim::loadScenario(std::string("configs/sim/") + name + ".yaml", {});
     EXPECT_EQ(p.scene, SceneType::kHelipad);
     EXPECT_GE(p.waypoints[1].t_s, 2.0);  // 2-5 s at rest on the ground
     EXPECT_LE(p.waypoints[1].t_s, 5.0);
     EXPECT_EQ(p.waypoints[1].p_w_b, p.waypoints[0].p_w_b);
   }
-  const SimParams lf = test::loadScenario("configs/sim/long_flight.yaml", {});
+  const SimParams lf = sim::loadScenario("configs/sim/long_flight.yaml", {});
   EXPECT_NEAR(lf.waypoints.back().t_s, 290.0, 10.0);
 }
 
 TEST(SimParams, OverridesReachTheParams) {
-  const SimParams p = test::loadScenario(
+  const SimParams p = sim::loadScenario(
       "configs/sim/oblique_takeoff.yaml",
       {"seed=3", "duration_s=6", "scene=lawn", "imu.model=adis16448", "camera.width=1280",
        "camera.height=800", "rtk.lever_arm_m=[0.1, 0.2, 0.3]"});
@@ -98,14 +98,14 @@ TEST(SimParams, InvalidValuesNameTheirKey) {
            {"imu.noise=maybe", "imu.noise"},
            {"trajectory.vibration.ramp_s=0", "trajectory.vibration.ramp_s"}}) {
     const InputError e = test::expectInputError(
-        [&] { test::loadScenario("configs/sim/vertical_takeoff.yaml", {bad.assignment}); });
+        [&] { sim::loadScenario("configs/sim/vertical_takeoff.yaml", {bad.assignment}); });
     EXPECT_EQ(e.field(), bad.field) << bad.assignment << ": " << e.what();
   }
 }
 
 TEST(SimParams, UnknownKeyIsReported) {
   const InputError e = test::expectInputError(
-      [] { test::loadScenario("configs/sim/vertical_takeoff.yaml", {"camera.widht=320"}); });
+      [] { sim::loadScenario("configs/sim/vertical_takeoff.yaml", {"camera.widht=320"}); });
   EXPECT_EQ(e.field(), "camera.widht");
 }
 
@@ -113,7 +113,7 @@ TEST(Simulate, WritesAnAslDatasetWithAlignedTimestampsAndTruth) {
   test::TempDir dir;
   std::vector<std::string> overrides = test::smallSimOverrides();
   overrides.push_back("duration_s=1.0");
-  const SimParams params = test::loadScenario("configs/sim/vertical_takeoff.yaml", overrides);
+  const SimParams params = sim::loadScenario("configs/sim/vertical_takeoff.yaml", overrides);
   size_t last_done = 0, last_total = 0;
   simulate(params, dir / "ds", [&](size_t done, size_t total) {
     EXPECT_EQ(done, last_done + 1);
@@ -168,7 +168,7 @@ TEST(Simulate, DurationLongerThanTheTrajectoryHoldsTheLastWaypoint) {
   std::vector<std::string> overrides = test::smallSimOverrides();
   overrides.insert(overrides.end(), {"trajectory.waypoints=[0, 0, 0, 0.2, 0, 0.5, 0, 0, 0.5, 0]",
                                      "duration_s=1.5", "camera.rate_hz=10"});
-  simulate(test::loadScenario("configs/sim/vertical_takeoff.yaml", overrides), dir / "ds");
+  simulate(sim::loadScenario("configs/sim/vertical_takeoff.yaml", overrides), dir / "ds");
   const auto gt = readStateCsv(dir / "ds/mav0/state_groundtruth_estimate0/data.csv").states;
   ASSERT_EQ(gt.size(), 301u);
   EXPECT_NEAR(gt.back().p_w_b.z(), 0.5, 1e-3);
@@ -179,7 +179,7 @@ TEST(Simulate, DurationIsNotShortenedByRounding) {
   test::TempDir dir;
   std::vector<std::string> overrides = test::smallSimOverrides();
   overrides.push_back("duration_s=1.15");  // 1.15 * 200 = 229.99999999999997 in doubles
-  simulate(test::loadScenario("configs/sim/vertical_takeoff.yaml", overrides), dir / "ds");
+  simulate(sim::loadScenario("configs/sim/vertical_takeoff.yaml", overrides), dir / "ds");
   EXPECT_EQ(readStateCsv(dir / "ds/mav0/state_groundtruth_estimate0/data.csv").states.size(), 231u);
 }
 
@@ -188,7 +188,7 @@ TEST(Simulate, RefusesToReplaceSomethingThatIsNotADataset) {
   test::writeText(dir / "file", "not a dataset");
   std::vector<std::string> overrides = test::smallSimOverrides();
   overrides.push_back("duration_s=0.1");
-  const SimParams params = test::loadScenario("configs/sim/vertical_takeoff.yaml", overrides);
+  const SimParams params = sim::loadScenario("configs/sim/vertical_takeoff.yaml", overrides);
   test::expectInputError([&] { simulate(params, dir / "file"); });
   EXPECT_EQ(test::readText(dir / "file"), "not a dataset");
 }
@@ -199,7 +199,7 @@ TEST(SimParams, DamagedScenarioLoadsOrIsRejected) {
   const std::string path = tmp / "long_flight.yaml";
   test::writeText(path, test::readText("configs/sim/long_flight.yaml"));
   const test::MutationOutcome outcome =
-      test::mutateAndConsume(path, 8, 300, [&] { test::loadScenario(path, {}); });
+      test::mutateAndConsume(path, 8, 300, [&] { sim::loadScenario(path, {}); });
   EXPECT_GT(outcome.rejected, 0);
   EXPECT_GT(outcome.read, 0);
 }

@@ -343,7 +343,7 @@ void simulateShort(const std::string& dir, const std::vector<std::string>& extra
   std::vector<std::string> overrides = test::smallSimOverrides();
   overrides.push_back("duration_s=0.6");
   overrides.insert(overrides.end(), extra.begin(), extra.end());
-  simulate(test::loadScenario("configs/sim/oblique_takeoff.yaml", overrides), dir);
+  simulate(sim::loadScenario("configs/sim/oblique_takeoff.yaml", overrides), dir);
 }
 
 std::map<std::string, std::string> readTree(const std::string& dir) {

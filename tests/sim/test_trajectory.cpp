@@ -117,7 +117,7 @@ NoiseFreeData simulateNoiseFree(const std::vector<std::string>& extra, double du
                                      "duration_s=" + std::to_string(duration_s)});
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   NoiseFreeData out;
-  out.params = test::loadScenario("configs/sim/long_flight.yaml", overrides);
+  out.params = sim::loadScenario("configs/sim/long_flight.yaml", overrides);
   simulate(out.params, dir / "ds");
   out.gt = readStateCsv(dir / "ds/mav0/state_groundtruth_estimate0/data.csv").states;
   forEachTimedRow(dir / "ds/mav0/imu0/data.csv",
