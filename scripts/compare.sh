@@ -1,20 +1,26 @@
 #!/usr/bin/env bash
-# The comparison behind the README's results tables: simulate the scenarios, run the
+# The comparisons behind docs/results.md: simulate the scenarios, run the
 # VINS-Fusion-like baseline (pnp + fixed 1.5 px) and the paper system (homography + dynamic) on
 # each (the full comparison also the two ablations), evaluate, and write OUT/compare.md and
 # OUT/compare.csv.
-#   scripts/compare.sh [--short | --seeds N] [--albedo-cache] [OUT]
+#   scripts/compare.sh [--short | --seeds N] [--albedo-cache] [--update-results | --check-results]
+#                      [OUT]
 #     (default OUT: results/, results-short/ or results-seeds/; with --albedo-cache, -cache added)
 # --short is what CI runs: the two take-off scenarios cut to 12 s.
 # --seeds N: the four take-offs with seeds 1..N each (textures, noise, vibration), all four
 #   configs; compare.md's summary then says how often each config beats the baseline.
 # --albedo-cache: draw the datasets with hvio simulate's default albedo cache instead of the
-#   reference renderer (render.albedo_cache_mb=0), which the README's tables use.
+#   reference renderer (render.albedo_cache_mb=0), which docs/results.md's tables use.
+# --update-results: write OUT/compare.md into its section of docs/results.md (the lines between
+#   `<!-- begin: compare.sh ARGS -->` and `<!-- end: ... -->`, ARGS the mode options above);
+#   --check-results: fail if that section differs from OUT/compare.md but for the timing columns
+#   (CI, so that the published table cannot drift from what the code makes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=full
 seeds=1
 renderer=(--set render.albedo_cache_mb=0)
+results=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --short | --seeds)
@@ -37,6 +43,15 @@ while [ $# -gt 0 ]; do
       ;;
     --albedo-cache)
       renderer=()
+      shift
+      ;;
+    --update-results | --check-results)
+      if [ -n "$results" ]; then
+        echo "compare.sh: --update-results and --check-results exclude each other" >&2
+        exit 2
+      fi
+      results=${1#--}
+      results=${results%-results}
       shift
       ;;
     -*)
@@ -102,3 +117,12 @@ if [ $mode != short ]; then
   configs+=(--config configs/homography_fixed.yaml --config configs/pnp_dynamic.yaml)
 fi
 "$hvio" -q compare "${datasets[@]}" "${configs[@]}" --out "$out"
+if [ -n "$results" ]; then
+  key="compare.sh"
+  case $mode in
+    short) key+=" --short" ;;
+    seeds) key+=" --seeds $seeds" ;;
+  esac
+  [ ${#renderer[@]} -eq 0 ] && key+=" --albedo-cache"
+  /usr/bin/python3 scripts/results_section.py "$results" "$key" "$out/compare.md" docs/results.md
+fi

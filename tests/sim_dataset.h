@@ -17,7 +17,7 @@ enum class Renderer {
 
 // Writes the ASL dataset of the scenario file with the overrides into dir and returns its
 // parameters. The tests that run the estimator on simulated flights use the reference renderer,
-// as the README's results do: their bounds were set on its images. With the default albedo
+// as docs/results.md's do: their bounds were set on its images. With the default albedo
 // cache (slightly less fine detail) three of their cases cross a bound, each said where it is
 // asserted (lib/sim/README.md, Albedo cache).
 inline sim::SimParams simulateDataset(const std::string& scenario,

@@ -22,15 +22,54 @@ TEST(CompareScript, BadArgumentsExitWithTwo) {
   const test::TempDir tmp;
   const std::string out = tmp / "out";
   // Each case ends in `out`, so that a wrongly accepted one cannot write into the checkout.
-  const std::vector<std::string> bad = {"--bogus",           "--seeds",           "--seeds x",
-                                        "--seeds 0",         "--short --seeds 2", "--short --short",
-                                        "--seeds 2 --short", "--albedo-cache x"};
+  const std::vector<std::string> bad = {
+      "--bogus",           "--seeds",           "--seeds x",
+      "--seeds 0",         "--short --seeds 2", "--short --short",
+      "--seeds 2 --short", "--albedo-cache x",  "--update-results --check-results"};
   for (const std::string& args : bad) {
     const test::CliResult r = test::runCommand("bash scripts/compare.sh " + args + " " + out);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err.rfind("compare.sh: ", 0), 0u) << args << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
   }
+}
+
+// scripts/results_section.py writes a compare.md into its section of a results file and checks
+// that section against a compare.md: a changed number fails, a changed real-time factor does not.
+TEST(ResultsSection, UpdateWritesTheTableAndCheckFailsOnAnyNumberButTheTiming) {
+  const test::TempDir tmp;
+  const std::string script = "/usr/bin/python3 scripts/results_section.py ";
+  const std::string key = "'compare.sh --short' ";
+  const auto compareMd = [](const std::string& ate, const std::string& rtf) {
+    return "# Comparison\n\n| dataset | config | ATE [m] | real-time factor |\n|---|---|---|---|\n"
+           "| a | baseline | " +
+           ate + " | " + rtf + " |\n\n## Change vs baseline\n";
+  };
+  test::writeText(tmp / "results.md",
+                  "# Results\n\nprose\n\n<!-- begin: compare.sh --short -->\nold\n"
+                  "<!-- end: compare.sh --short -->\n\nmore prose\n");
+  test::writeText(tmp / "made.md", compareMd("0.065", "2.77"));
+  const std::string files = tmp / "made.md" + " " + tmp / "results.md";
+  ASSERT_EQ(test::runCommand(script + "update " + key + files).exit_code, 0);
+  const std::string results = test::readText(tmp / "results.md");
+  EXPECT_NE(results.find("| a | baseline | 0.065 | 2.77 |"), std::string::npos) << results;
+  EXPECT_NE(results.find("\n### Change vs baseline\n"), std::string::npos) << results;
+  EXPECT_EQ(results.find("old"), std::string::npos) << results;
+  EXPECT_NE(results.find("more prose"), std::string::npos) << results;
+  EXPECT_EQ(test::runCommand(script + "check " + key + files).exit_code, 0);
+  test::writeText(tmp / "made.md", compareMd("0.065", "3.10"));
+  EXPECT_EQ(test::runCommand(script + "check " + key + files).exit_code, 0);
+  test::writeText(tmp / "made.md", compareMd("0.066", "2.77"));
+  const test::CliResult changed = test::runCommand(script + "check " + key + files);
+  EXPECT_EQ(changed.exit_code, 1);
+  EXPECT_NE(changed.err.find("differs"), std::string::npos) << changed.err;
+  // Bad input: no such section, not a compare.md, bad usage.
+  EXPECT_EQ(test::runCommand(script + "check 'compare.sh' " + files).exit_code, 2);
+  test::writeText(tmp / "other.md", "hello\n");
+  EXPECT_EQ(test::runCommand(script + "check " + key + tmp / "other.md" + " " + tmp / "results.md")
+                .exit_code,
+            2);
+  EXPECT_EQ(test::runCommand(script + "write " + key + files).exit_code, 2);
 }
 
 // scripts/test.sh takes --quick or nothing, and rejects anything else before it builds.

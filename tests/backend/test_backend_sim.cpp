@@ -22,7 +22,7 @@ constexpr double kClimbM = 1.0;
 // dead reckoning from the same (true) seed drifts ~0.7 m over the span; VIO must stay below a
 // quarter of it. On the vertical take-off drawn with the default albedo cache instead of the
 // reference renderer (tests/sim_dataset.h) the dynamic deviation's largest error is 0.269 m,
-// over the bound, and fixed 1.5 px stays at 0.101 m: the direction of the README's take-off
+// over the bound, and fixed 1.5 px stays at 0.101 m: the direction of docs/results.md's take-off
 // results, where the dynamic deviation loses to the fixed one.
 constexpr double kMaxErrorM = 0.25;
 constexpr double kFractionOfImuOnly = 0.25;
