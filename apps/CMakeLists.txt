@@ -15,3 +15,4 @@ target_include_directories(hvio PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_D
 target_link_libraries(hvio PRIVATE hvio::io hvio::estimator hvio::sim hvio::eval CLI11::CLI11
                                    hvio_warnings)
 set_target_properties(hvio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS hvio RUNTIME DESTINATION bin)

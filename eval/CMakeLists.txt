@@ -7,4 +7,7 @@ add_library(hvio::eval ALIAS hvio_eval)
 target_include_directories(hvio_eval PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(hvio_eval SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(hvio_eval PUBLIC hvio::io ${GeographicLib_LIBRARIES} PRIVATE hvio_warnings)
-target_compile_definitions(hvio_eval PUBLIC HVIO_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/eval/plot.py")
+# The plot script lies beside the hvio executable (eval/plots.h findPlotScript), in the build tree
+# as once installed, so that either can move.
+configure_file(plot.py ${PROJECT_BINARY_DIR}/plot.py COPYONLY)
+install(PROGRAMS plot.py DESTINATION share/hvio)

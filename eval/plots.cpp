@@ -45,6 +45,20 @@ PlotResult runScript(const PlotOptions& options, const std::string& out_dir,
 
 }  // namespace
 
+std::string findPlotScript(const std::string& executable_path) {
+  const fs::path dir = fs::path(executable_path).parent_path();
+  const fs::path beside = dir / "plot.py";
+  const fs::path installed = (dir / ".." / "share" / "hvio" / "plot.py").lexically_normal();
+  if (!fs::exists(beside) && fs::exists(installed)) return installed.string();
+  return beside.string();
+}
+
+std::string findPlotScript() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return findPlotScript(ec ? std::string("plot.py") : exe.string());
+}
+
 PlotResult plotEvaluation(const PlotOptions& options, const std::string& out_dir,
                           const std::string& run_json) {
   std::vector<std::string> args = {"eval", out_dir};

@@ -7,10 +7,17 @@
 
 namespace hvio::eval {
 
+// eval/plot.py as it lies beside an executable: EXE_DIR/plot.py (the build tree, where the build
+// copies it beside hvio), else EXE_DIR/../share/hvio/plot.py (`cmake --install`); the first when
+// neither exists, for the warning that names it.
+std::string findPlotScript(const std::string& executable_path);
+// findPlotScript of the running executable (/proc/self/exe).
+std::string findPlotScript();
+
 struct PlotOptions {
   // Debian's interpreter: the python3 first on PATH here does not see python3-matplotlib.
   std::string python = "/usr/bin/python3";
-  std::string script = HVIO_PLOT_SCRIPT;  // eval/plot.py of the source tree
+  std::string script = findPlotScript();
 };
 
 struct PlotResult {

@@ -4,5 +4,6 @@ hvio_add_test(eval_tests
           metrics_test.cpp trajectory_test.cpp
   DEPENDS hvio::eval)
 target_include_directories(eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(eval_tests PRIVATE HVIO_EXECUTABLE="$<TARGET_FILE:hvio>")
+target_compile_definitions(eval_tests PRIVATE HVIO_EXECUTABLE="$<TARGET_FILE:hvio>"
+  HVIO_PLOT_SCRIPT="${PROJECT_BINARY_DIR}/plot.py")
 add_dependencies(eval_tests hvio)

@@ -207,6 +207,7 @@ TEST(Compare, PlotsPerDatasetAndPerConfig) {
   test::writeFixture(dir + "/fx");
   CompareOptions o = options(dir);
   o.eval.plots = true;
+  o.eval.plot.script = HVIO_PLOT_SCRIPT;  // beside build/hvio; this test runs from build/tests/eval
   o.executable = fakeRun(dir, dir + "/fx/run");
   const CompareResult r = runComparison(o);
   std::vector<std::string> names;

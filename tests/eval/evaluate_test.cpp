@@ -679,6 +679,7 @@ TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
   const std::string dir = fixtureDir();
   EvalOptions o = datasetOptions(dir);
   o.plots = true;
+  o.plot.script = HVIO_PLOT_SCRIPT;  // beside build/hvio; this test runs from build/tests/eval
   const EvalResult r = evaluateRun(o);
   EXPECT_EQ(r.plots.warning, "");
   std::vector<std::string> names;
@@ -686,6 +687,21 @@ TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
   EXPECT_EQ(names, (std::vector<std::string>{"errors_init_window.png", "errors_position.png",
                                              "homography_indicator.png", "trajectory_side.png",
                                              "trajectory_top.png"}));
+}
+
+// The script beside the executable (the build tree), else in ../share/hvio (an install), else the
+// one beside for the warning; the build puts it beside hvio.
+TEST(EvaluatePlots, TheScriptIsFoundBesideTheExecutableOrInstalled) {
+  const std::string dir = fixtureDir();
+  fs::create_directories(dir + "/bin");
+  fs::create_directories(dir + "/share/hvio");
+  EXPECT_EQ(findPlotScript(dir + "/bin/hvio"), dir + "/bin/plot.py");
+  std::ofstream(dir + "/share/hvio/plot.py") << "\n";
+  EXPECT_EQ(findPlotScript(dir + "/bin/hvio"), dir + "/share/hvio/plot.py");
+  std::ofstream(dir + "/bin/plot.py") << "\n";
+  EXPECT_EQ(findPlotScript(dir + "/bin/hvio"), dir + "/bin/plot.py");
+  EXPECT_EQ(findPlotScript(HVIO_EXECUTABLE), HVIO_PLOT_SCRIPT);
+  EXPECT_TRUE(fs::exists(HVIO_PLOT_SCRIPT));
 }
 
 }  // namespace
