@@ -11,8 +11,7 @@ PixelDeviationParams loadPixelDeviationParams(const ConfigSection& section) {
   section.getEnum<PixelDeviationMode>(
       "mode", {{"dynamic", PixelDeviationMode::kDynamic}, {"fixed", PixelDeviationMode::kFixed}},
       &p.mode);
-  section.get("fixed_px", &p.fixed_px);
-  section.require("fixed_px", p.fixed_px > 0.0, "must be > 0");
+  section.get("fixed_px", &p.fixed_px, greaterThan(0.0));
   return p;
 }
 

@@ -14,23 +14,17 @@ bool finite(const NavState& s) {
 FailureParams loadFailureParams(const ConfigSection& section) {
   FailureParams p;
   section.get("enabled", &p.enabled);
-  section.get("min_tracked_features", &p.min_tracked_features);
-  section.get("max_accel_bias_mps2", &p.max_accel_bias_mps2);
-  section.get("max_gyro_bias_radps", &p.max_gyro_bias_radps);
-  section.get("max_position_jump_m", &p.max_position_jump_m);
-  section.get("max_speed_mps", &p.max_speed_mps);
-  section.get("lost_frames", &p.lost_frames);
+  section.get("min_tracked_features", &p.min_tracked_features, atLeast(0));
+  section.get("max_accel_bias_mps2", &p.max_accel_bias_mps2, greaterThan(0.0));
+  section.get("max_gyro_bias_radps", &p.max_gyro_bias_radps, greaterThan(0.0));
+  section.get("max_position_jump_m", &p.max_position_jump_m, greaterThan(0.0));
+  section.get("max_speed_mps", &p.max_speed_mps, greaterThan(0.0));
+  section.get("lost_frames", &p.lost_frames, atLeast(0));
   section.getEnum<std::optional<init::InitMethod>>("reinit_method",
                                                    {{"pnp", init::InitMethod::kPnp},
                                                     {"homography", init::InitMethod::kHomography},
                                                     {"same", std::nullopt}},
                                                    &p.reinit_method);
-  section.require("min_tracked_features", p.min_tracked_features >= 0, "must be >= 0");
-  section.require("max_accel_bias_mps2", p.max_accel_bias_mps2 > 0.0, "must be > 0");
-  section.require("max_gyro_bias_radps", p.max_gyro_bias_radps > 0.0, "must be > 0");
-  section.require("max_position_jump_m", p.max_position_jump_m > 0.0, "must be > 0");
-  section.require("max_speed_mps", p.max_speed_mps > 0.0, "must be > 0");
-  section.require("lost_frames", p.lost_frames >= 0, "must be >= 0");
   return p;
 }
 

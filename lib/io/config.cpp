@@ -204,10 +204,6 @@ InputError ConfigSection::error(const std::string& key, const std::string& what)
   return InputError("config", node ? yamlLine(node) : 0, full, what);
 }
 
-void ConfigSection::require(const std::string& key, bool ok, const std::string& what) const {
-  if (!ok) throw error(key, what);
-}
-
 YAML::Node ConfigSection::lookup(const std::string& key) const {
   if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
   const YAML::Node& map = node_;  // const access: a missing key must not be inserted

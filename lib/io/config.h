@@ -5,7 +5,9 @@
 // own params struct.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,6 +44,43 @@ class Config {
   std::shared_ptr<State> state_;
 };
 
+// A condition a config value must meet, in the words an error gives it ("must be > 0").
+template <typename T>
+struct Check {
+  std::function<bool(const T&)> holds;
+  std::string what;
+};
+
+namespace check_detail {
+template <typename T>
+std::string text(T value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+}  // namespace check_detail
+
+template <typename T>
+Check<T> greaterThan(T bound) {
+  return {[bound](const T& v) { return v > bound; }, "must be > " + check_detail::text(bound)};
+}
+template <typename T>
+Check<T> atLeast(T bound) {
+  return {[bound](const T& v) { return v >= bound; }, "must be >= " + check_detail::text(bound)};
+}
+// lo < value < hi.
+template <typename T>
+Check<T> openInterval(T lo, T hi) {
+  return {[lo, hi](const T& v) { return v > lo && v < hi; },
+          "must be in (" + check_detail::text(lo) + ", " + check_detail::text(hi) + ")"};
+}
+// lo <= value <= hi.
+template <typename T>
+Check<T> closedInterval(T lo, T hi) {
+  return {[lo, hi](const T& v) { return v >= lo && v <= hi; },
+          "must be in [" + check_detail::text(lo) + ", " + check_detail::text(hi) + "]"};
+}
+
 class ConfigSection {
  public:
   ConfigSection(const ConfigSection&) = default;
@@ -54,6 +93,12 @@ class ConfigSection {
   void get(const std::string& key, bool* value) const;
   void get(const std::string& key, std::string* value) const;
   void get(const std::string& key, std::vector<double>* value) const;
+  // get, then InputError naming the key unless the value (read or default) meets check.
+  template <typename T>
+  void get(const std::string& key, T* value, const Check<T>& check) const {
+    get(key, value);
+    if (!check.holds(*value)) throw error(key, check.what);
+  }
 
   // An enumerated string key: names maps each accepted spelling to its value.
   template <typename E>
@@ -67,8 +112,6 @@ class ConfigSection {
   std::string keyPath(const std::string& key) const;
   // InputError for key of this section with the file and line that set it.
   InputError error(const std::string& key, const std::string& what) const;
-  // Validation of a value read from key: throws error(key, what) unless ok.
-  void require(const std::string& key, bool ok, const std::string& what) const;
 
  private:
   friend class Config;

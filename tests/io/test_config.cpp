@@ -111,6 +111,36 @@ TEST(Config, MistypedValueNamesKeyAndLine) {
   }
 }
 
+// get(key, &value, check): the value read, or the default when absent, must meet the check; the
+// error names the key's file and line and says what the check wants.
+TEST(Config, ChecksNameTheKeyAndWhatTheyWant) {
+  test::TempDir tmp;
+  test::writeText(tmp / "c.yaml", "a:\n  zero: 0\n  half: 0.5\n  one: 1.0\n  nine: 9\n");
+  const Config cfg = Config::fromFile(tmp / "c.yaml");
+  const ConfigSection a = cfg.section("a");
+  double d = 0.0;
+  int i = 0;
+  const auto whatFails = [&](auto&& fn) { return std::string(test::expectInputError(fn).what()); };
+  EXPECT_NE(whatFails([&] { a.get("zero", &i, greaterThan(0)); }).find("must be > 0"),
+            std::string::npos);
+  EXPECT_NO_THROW(a.get("zero", &i, atLeast(0)));
+  EXPECT_NO_THROW(a.get("half", &d, openInterval(0.0, 1.0)));
+  EXPECT_NE(whatFails([&] { a.get("one", &d, openInterval(0.0, 1.0)); }).find("must be in (0, 1)"),
+            std::string::npos);
+  EXPECT_NO_THROW(a.get("one", &d, closedInterval(0.0, 1.0)));
+  EXPECT_NE(whatFails([&] { a.get("nine", &i, closedInterval(0, 8)); }).find("must be in [0, 8]"),
+            std::string::npos);
+  EXPECT_NE(whatFails([&] { a.get("half", &d, atLeast(1.0)); }).find("must be >= 1"),
+            std::string::npos);
+  const InputError e = test::expectInputError([&] { a.get("nine", &i, closedInterval(0, 8)); });
+  EXPECT_EQ(e.field(), "a.nine");
+  EXPECT_EQ(e.line(), 5);
+  // An absent key keeps its default, which is checked too.
+  double absent = -1.0;
+  EXPECT_THROW(a.get("absent", &absent, greaterThan(0.0)), InputError);
+  EXPECT_EQ(absent, -1.0);
+}
+
 TEST(Config, BadEnumListsTheChoices) {
   const Config cfg = Config::fromString("a:\n  mode: adaptive\n", "inline");
   {
