@@ -89,13 +89,16 @@ RawRow parseRow(const CsvRow& row, TrajectoryFormat format, size_t* width) {
 }
 
 TimeUnit detectUnit(const std::vector<RawRow>& rows) {
-  if (rows.size() < 2) {
-    // A single row: only the magnitude is left; 1e12 s is 30,000 years, 1e12 ns 17 minutes.
+  // Repeated times (step 0) say nothing about the unit.
+  std::vector<double> steps;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const double step = rows[i].t_value - rows[i - 1].t_value;
+    if (step > 0.0) steps.push_back(step);
+  }
+  if (steps.empty()) {
+    // A single time: only the magnitude is left; 1e12 s is 30,000 years, 1e12 ns 17 minutes.
     return rows.front().t_value >= 1e12 ? TimeUnit::kNanoseconds : TimeUnit::kSeconds;
   }
-  std::vector<double> steps;
-  steps.reserve(rows.size() - 1);
-  for (size_t i = 1; i < rows.size(); ++i) steps.push_back(rows[i].t_value - rows[i - 1].t_value);
   std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
   return steps[steps.size() / 2] >= kNsStepThreshold ? TimeUnit::kNanoseconds : TimeUnit::kSeconds;
 }
@@ -142,19 +145,18 @@ TrajectoryFile readTrajectoryFile(const std::string& path) {
   file.time_unit = detectUnit(rows);
 
   Trajectory& traj = file.trajectory;
+  RepeatedTimes times(path);
   for (const RawRow& raw : rows) {
     const int64_t t_ns = file.time_unit == TimeUnit::kNanoseconds
                              ? parseNs(raw.t_text, path, raw.line)
                              : parseSecondsToNs(raw.t_text, path, raw.line, "column 1 (timestamp)");
-    if (!traj.empty() && t_ns <= traj.t_ns.back()) {
-      throw InputError(path, raw.line, "column 1 (timestamp)",
-                       "time does not increase over the previous row");
-    }
+    if (!times.keep(raw.line, t_ns)) continue;
     traj.t_ns.push_back(t_ns);
     traj.p_w_b.push_back(raw.p);
     traj.q_w_b.push_back(raw.q);
     if (width >= 11) traj.v_w_b.push_back(raw.v);
   }
+  times.warnIfAny();
   spdlog::info("{}: {} rows, {} format, timestamps in {}{}", path, traj.size(),
                file.format == TrajectoryFormat::kTum ? "TUM" : "EuRoC/ASL csv",
                toString(file.time_unit), traj.hasVelocity() ? ", with velocity" : "");

@@ -38,8 +38,10 @@ struct TrajectoryFile {
 // Reads a TUM file ("t x y z qx qy qz qw", blank separated) or an EuRoC/ASL csv ("t, p xyz,
 // q wxyz [, v xyz [, b_w xyz, b_a xyz]]"): comma-separated rows mean ASL. The time unit is
 // detected from the median step between rows (>= 1e4 means ns: rates below 100 kHz in ns, above
-// 1e-4 Hz in s), so seconds and nanoseconds work in both formats. Throws InputError naming
-// file, line and column on any bad row, non-increasing time or an empty file.
+// 1e-4 Hz in s), so seconds and nanoseconds work in both formats. A row repeating the previous
+// row's time is dropped (the first is kept) with one warning counting them (io/csv.h
+// RepeatedTimes). Throws InputError naming file, line and column on any bad row, decreasing
+// time or an empty file.
 TrajectoryFile readTrajectoryFile(const std::string& path);
 
 // Exact decimal seconds ("1403636579.763555584") to ns; InputError naming the field if not a

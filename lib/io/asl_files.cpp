@@ -44,7 +44,10 @@ void checkSameWidth(const CsvRow& row, size_t expected) {
 StateTrajectory readStateCsv(const std::string& path) {
   StateTrajectory traj;
   size_t width = 0;
-  forEachTimedRow(path, [&](const CsvRow& row, int64_t t_ns) {
+  CsvReader reader(path);
+  CsvRow row;
+  RepeatedTimes times(path);
+  while (reader.next(&row)) {
     if (width == 0) {
       if (row.size() != 8 && row.size() != 11 && row.size() != 17) {
         throw InputError(path, row.line(), "",
@@ -56,7 +59,7 @@ StateTrajectory readStateCsv(const std::string& path) {
     }
     checkSameWidth(row, width);
     NavState s;
-    s.t_ns = t_ns;
+    s.t_ns = row.integer(0, kStateColumns[0]);
     s.p_w_b = vec3At(row, 1, kStateColumns);
     s.q_w_b = quatFromWxyz(row, 4, kStateColumns);
     if (width >= 11) s.v_w_b = vec3At(row, 8, kStateColumns);
@@ -64,8 +67,9 @@ StateTrajectory readStateCsv(const std::string& path) {
       s.bias_gyro_radps = vec3At(row, 11, kStateColumns);
       s.bias_accel_mps2 = vec3At(row, 14, kStateColumns);
     }
-    traj.states.push_back(s);
-  });
+    if (times.keep(row.line(), s.t_ns)) traj.states.push_back(s);
+  }
+  times.warnIfAny();
   return traj;
 }
 
@@ -92,6 +96,7 @@ StateTrajectory readTum(const std::string& path) {
   StateTrajectory traj;
   CsvReader reader(path, ' ');
   CsvRow row;
+  RepeatedTimes times(path);
   while (reader.next(&row)) {
     row.expectColumns(kTumColumns);
     NavState s;
@@ -101,7 +106,6 @@ StateTrajectory readTum(const std::string& path) {
                        "'" + row.text(0) + "' is not a time in s");
     }
     s.t_ns = *t_ns;
-    if (!traj.states.empty()) checkIncreasing(row, traj.states.back().t_ns, s.t_ns);
     s.p_w_b = vec3At(row, 1, kTumColumns);
     const Quat q(row.number(7, "qw"), row.number(4, "qx"), row.number(5, "qy"),
                  row.number(6, "qz"));
@@ -109,8 +113,9 @@ StateTrajectory readTum(const std::string& path) {
       throw InputError(path, row.line(), "qx", "quaternion is not unit length");
     }
     s.q_w_b = q.normalized();
-    traj.states.push_back(s);
+    if (times.keep(row.line(), s.t_ns)) traj.states.push_back(s);
   }
+  times.warnIfAny();
   return traj;
 }
 
@@ -134,10 +139,13 @@ std::vector<RtkSample> readRtkCsv(const std::string& path) {
   static const std::vector<std::string> kColumns = {
       "timestamp", "latitude", "longitude", "altitude", "fix", "std_east", "std_north", "std_up"};
   std::vector<RtkSample> samples;
-  forEachTimedRow(path, [&](const CsvRow& row, int64_t t_ns) {
+  CsvReader reader(path);
+  CsvRow row;
+  RepeatedTimes times(path);
+  while (reader.next(&row)) {
     row.expectColumns(kColumns);
     RtkSample s;
-    s.t_ns = t_ns;
+    s.t_ns = row.integer(0, kColumns[0]);
     s.latitude_deg = row.number(1, kColumns[1]);
     s.longitude_deg = row.number(2, kColumns[2]);
     s.altitude_m = row.number(3, kColumns[3]);
@@ -146,8 +154,9 @@ std::vector<RtkSample> readRtkCsv(const std::string& path) {
     }
     s.fix = static_cast<int>(row.integer(4, kColumns[4]));
     s.std_enu_m = vec3At(row, 5, kColumns);
-    samples.push_back(s);
-  });
+    if (times.keep(row.line(), s.t_ns)) samples.push_back(s);
+  }
+  times.warnIfAny();
   return samples;
 }
 

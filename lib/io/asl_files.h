@@ -1,4 +1,6 @@
-// The per-sensor CSV files of an ASL folder (DESIGN §4, §6) and the TUM trajectory format.
+// The per-sensor CSV files of an ASL folder (DESIGN §4, §6) and the TUM trajectory format. The
+// state, TUM and RTK readers keep the first of rows with a repeated time and reject decreasing
+// times (io/csv.h RepeatedTimes).
 #pragma once
 
 #include <string>

@@ -101,6 +101,7 @@ bool AslDataset::peekImu() {
     return false;
   }
   ImuSample sample = parseImuRow(row);
+  // Strict, unlike reference files: two samples at one time are a zero preintegration step.
   if (last_imu_t_ns_) checkIncreasing(row, *last_imu_t_ns_, sample.t_ns);
   last_imu_t_ns_ = sample.t_ns;
   pending_imu_ = sample;

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include <spdlog/spdlog.h>
+
 #include "core/error.h"
 
 namespace hvio {
@@ -106,6 +108,27 @@ void checkIncreasing(const CsvRow& row, int64_t previous_t_ns, int64_t t_ns) {
     throw InputError(row.file(), row.line(), "column 1 (timestamp)",
                      "timestamp " + std::to_string(t_ns) + " does not increase (previous row: " +
                          std::to_string(previous_t_ns) + ")");
+  }
+}
+
+bool RepeatedTimes::keep(int line, int64_t t_ns) {
+  if (previous_t_ns_ && t_ns < *previous_t_ns_) {
+    throw InputError(path_, line, "column 1 (timestamp)",
+                     "timestamp " + std::to_string(t_ns) +
+                         " decreases (previous row: " + std::to_string(*previous_t_ns_) + ")");
+  }
+  if (previous_t_ns_ && t_ns == *previous_t_ns_) {
+    ++repeated_;
+    return false;
+  }
+  previous_t_ns_ = t_ns;
+  return true;
+}
+
+void RepeatedTimes::warnIfAny() const {
+  if (repeated_ > 0) {
+    spdlog::warn("{}: {} repeated timestamp{}, the first row of each kept", path_, repeated_,
+                 repeated_ == 1 ? "" : "s");
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,12 +53,34 @@ class CsvReader {
 };
 
 // Reads every row of a time-indexed CSV, checking that column 0 (timestamp in ns) strictly
-// increases. fn(row, t_ns) is called per row.
+// increases. fn(row, t_ns) is called per row. For sensor streams (images, IMU), where a repeated
+// time is a clock or driver fault that would give a zero time step; reference and estimate
+// files use RepeatedTimes instead.
 template <typename Fn>
 void forEachTimedRow(const std::string& path, Fn&& fn);
 
 // Throws InputError if t_ns does not strictly increase over previous_t_ns.
 void checkIncreasing(const CsvRow& row, int64_t previous_t_ns, int64_t t_ns);
+
+// Time order of the rows of a reference or estimate file (trajectories, RTK fixes), as evo reads
+// them: a row at the time of the row before is dropped, the first row at each time kept (files
+// written at 0.1 ms resolution repeat times), and the drops are counted for one warning. A time
+// before the previous row's is an InputError naming the file and line.
+class RepeatedTimes {
+ public:
+  explicit RepeatedTimes(std::string path) : path_(std::move(path)) {}
+
+  // True if the row at t_ns (on line `line`) is kept, false if it repeats the previous time.
+  bool keep(int line, int64_t t_ns);
+  int repeated() const { return repeated_; }
+  // Logs "<file>: N repeated timestamps, the first row of each kept" if any row was dropped.
+  void warnIfAny() const;
+
+ private:
+  std::string path_;
+  std::optional<int64_t> previous_t_ns_;
+  int repeated_ = 0;
+};
 
 template <typename Fn>
 void forEachTimedRow(const std::string& path, Fn&& fn) {

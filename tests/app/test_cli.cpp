@@ -99,6 +99,34 @@ TEST(LayeringScript, NamesEveryIncludeAgainstTheLayering) {
   EXPECT_NE(r.err.find("2 include(s) against the layering"), std::string::npos) << r.err;
 }
 
+// issue 20: a reference with two rows at one time (TUM RGB-D writes 0.1 ms) evaluates with one
+// warning and the first of the rows; a time that decreases is exit 2 naming the file and line.
+TEST(Cli, EvalKeepsTheFirstOfRepeatedReferenceTimes) {
+  const test::TempDir tmp;
+  test::writeText(tmp / "gt.tum",
+                  "1.0 0 0 0 0 0 0 1\n1.1 1 0 0 0 0 0 1\n1.1 5 0 0 0 0 0 1\n1.2 2 0 0 0 0 0 1\n"
+                  "1.3 3 0 0 0 0 0 1\n");
+  test::writeText(tmp / "est.tum",
+                  "1.0 0 0 0 0 0 0 1\n1.1 1 0 0 0 0 0 1\n1.2 2 0 0 0 0 0 1\n1.3 3 0 0 0 0 0 1\n");
+  const std::string files = "eval --reference " + (tmp / "gt.tum") + " --estimate " +
+                            (tmp / "est.tum") + " --align none --no-plots --out ";
+  const test::CliResult r = test::runHvio(files + (tmp / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("gt.tum: 1 repeated timestamp, the first row of each kept"),
+            std::string::npos)
+      << r.err;
+  // The row at 1.1 s is compared with the reference's first row there (x = 1), not the second.
+  EXPECT_NE(
+      test::readText(tmp / "out/errors.csv").find("\n0.100000000,1100000000,0,1,0,0,1,0,0,0,"),
+      std::string::npos);
+
+  test::writeText(tmp / "gt.tum", "1.0 0 0 0 0 0 0 1\n1.1 1 0 0 0 0 0 1\n1.05 5 0 0 0 0 0 1\n");
+  const test::CliResult back = test::runHvio(files + (tmp / "out_back"));
+  EXPECT_EQ(back.exit_code, 2);
+  EXPECT_NE(back.err.find("gt.tum:3: field 'column 1 (timestamp)'"), std::string::npos) << back.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "out_back"));
+}
+
 TEST(Demo, RejectsBadArguments) {
   EXPECT_EQ(test::runHvio("demo --duration -3").exit_code, 2);
   EXPECT_EQ(test::runHvio("demo --bogus").exit_code, 2);

@@ -93,8 +93,39 @@ TEST(TrajectoryFile, MissingFileIsAnError) {
   expectInputError(test::testDirName("hvio_traj_") + "/does_not_exist.txt", 0, "");
 }
 
-TEST(TrajectoryFile, TimeMustIncrease) {
+TEST(TrajectoryFile, TimeMustNotDecrease) {
   expectInputError(writeFile("back.txt", "2.0 0 0 0 0 0 0 1\n1.0 0 0 0 0 0 0 1\n"), 2, "timestamp");
+  expectInputError(writeFile("back.csv", "10,0,0,0,1,0,0,0\n10,0,0,0,1,0,0,0\n5,0,0,0,1,0,0,0\n"),
+                   3, "timestamp");
+}
+
+// TUM RGB-D writes 0.1 ms: rows repeat a time. The first row at a time is kept, and the repeats do
+// not count as steps of the time unit (a median step of 0 would read nanoseconds as seconds).
+TEST(TrajectoryFile, RepeatedTimesKeepTheFirstRow) {
+  const TrajectoryFile tum = readTrajectoryFile(writeFile("repeat.txt",
+                                                          "1.0000 1 0 0 0 0 0 1\n"
+                                                          "1.0000 2 0 0 0 0 0 1\n"
+                                                          "1.0500 3 0 0 0 0 0 1\n"
+                                                          "1.0500 4 0 0 0 0 0 1\n"
+                                                          "1.1000 5 0 0 0 0 0 1\n"));
+  ASSERT_EQ(tum.trajectory.size(), 3u);
+  EXPECT_EQ(tum.time_unit, TimeUnit::kSeconds);
+  EXPECT_EQ(tum.trajectory.t_ns[1], 1'050'000'000);
+  EXPECT_EQ(tum.trajectory.p_w_b[0].x(), 1.0);
+  EXPECT_EQ(tum.trajectory.p_w_b[1].x(), 3.0);
+  const TrajectoryFile ns = readTrajectoryFile(writeFile("repeat_ns.csv",
+                                                         "1000000000000,1,0,0,1,0,0,0\n"
+                                                         "1000000000000,2,0,0,1,0,0,0\n"
+                                                         "1000000000000,3,0,0,1,0,0,0\n"
+                                                         "1000050000000,4,0,0,1,0,0,0\n"));
+  EXPECT_EQ(ns.time_unit, TimeUnit::kNanoseconds);
+  ASSERT_EQ(ns.trajectory.size(), 2u);
+  EXPECT_EQ(ns.trajectory.p_w_b[0].x(), 1.0);
+  const TrajectoryFile one = readTrajectoryFile(writeFile("one_time.txt",
+                                                          "5.0 1 0 0 0 0 0 1\n"
+                                                          "5.0 2 0 0 0 0 0 1\n"));
+  EXPECT_EQ(one.time_unit, TimeUnit::kSeconds);
+  ASSERT_EQ(one.trajectory.size(), 1u);
 }
 
 TEST(TrajectoryFile, BadQuaternionAndColumnCounts) {

@@ -235,6 +235,40 @@ TEST(AslFiles, StateCsvWithPosesOnly) {
   EXPECT_FALSE(t.has_velocity);
 }
 
+// Reference files (state csv, TUM, RTK) keep the first of rows at one time; decreasing times
+// are an error naming the file and line.
+TEST(AslFiles, ReferenceReadersKeepTheFirstOfRepeatedTimes) {
+  test::TempDir tmp;
+  test::writeText(tmp / "gt.csv", "10,1,0,0,1,0,0,0\n10,2,0,0,1,0,0,0\n20,3,0,0,1,0,0,0\n");
+  const StateTrajectory csv = readStateCsv(tmp / "gt.csv");
+  ASSERT_EQ(csv.states.size(), 2u);
+  EXPECT_EQ(csv.states[0].p_w_b.x(), 1.0);
+  test::writeText(tmp / "gt.tum", "1.0 1 0 0 0 0 0 1\n1.0 2 0 0 0 0 0 1\n2.0 3 0 0 0 0 0 1\n");
+  const StateTrajectory tum = readTum(tmp / "gt.tum");
+  ASSERT_EQ(tum.states.size(), 2u);
+  EXPECT_EQ(tum.states[0].p_w_b.x(), 1.0);
+  EXPECT_EQ(tum.states[1].t_ns, 2'000'000'000);
+  test::writeText(tmp / "rtk.csv",
+                  "#h\n10,22.5,113.9,10,4,0.01,0.01,0.02\n10,22.6,113.9,10,4,0.01,0.01,0.02\n");
+  const std::vector<RtkSample> rtk = readRtkCsv(tmp / "rtk.csv");
+  ASSERT_EQ(rtk.size(), 1u);
+  EXPECT_EQ(rtk[0].latitude_deg, 22.5);
+
+  test::writeText(tmp / "back.csv", "10,1,0,0,1,0,0,0\n20,1,0,0,1,0,0,0\n15,1,0,0,1,0,0,0\n");
+  test::writeText(tmp / "back.tum", "2.0 1 0 0 0 0 0 1\n1.0 1 0 0 0 0 0 1\n");
+  test::writeText(tmp / "back_rtk.csv",
+                  "20,22.5,113.9,10,4,0.01,0.01,0.02\n10,22.5,113.9,10,4,0.01,0.01,0.02\n");
+  const auto expectDecreasing = [&](const std::string& name, int line, const auto& read) {
+    const InputError e = test::expectInputError([&] { read(tmp / name); });
+    EXPECT_EQ(e.file(), tmp / name);
+    EXPECT_EQ(e.line(), line) << name;
+    EXPECT_EQ(e.field(), "column 1 (timestamp)") << name;
+  };
+  expectDecreasing("back.csv", 3, readStateCsv);
+  expectDecreasing("back.tum", 2, readTum);
+  expectDecreasing("back_rtk.csv", 2, readRtkCsv);
+}
+
 TEST(AslFiles, BadRowsNameFileLineAndColumn) {
   test::TempDir tmp;
   test::writeText(tmp / "gt.csv", "#h\n10,1,2,3,1,0,0,0\n20,1,2\n");

@@ -78,6 +78,20 @@ TEST(Csv, TimedRowsMustIncrease) {
   }
 }
 
+TEST(Csv, RepeatedTimesKeepTheFirstRowAndRejectDecreasingOnes) {
+  RepeatedTimes times("gt.tum");
+  EXPECT_TRUE(times.keep(1, 10));
+  EXPECT_FALSE(times.keep(2, 10));
+  EXPECT_FALSE(times.keep(3, 10));
+  EXPECT_TRUE(times.keep(4, 20));
+  EXPECT_EQ(times.repeated(), 2);
+  const InputError e = test::expectInputError([&] { times.keep(5, 19); });
+  EXPECT_EQ(e.file(), "gt.tum");
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_EQ(e.field(), "column 1 (timestamp)");
+  EXPECT_NE(std::string(e.what()).find("decreases (previous row: 20)"), std::string::npos);
+}
+
 TEST(Csv, MissingFileIsAnError) {
   EXPECT_THROW(CsvReader("/nonexistent/hvio/file.csv"), InputError);
 }
