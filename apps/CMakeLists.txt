@@ -9,8 +9,8 @@ foreach(config ${HVIO_EMBEDDED_CONFIGS})
 endforeach()
 configure_file(embedded_configs.h.in ${PROJECT_BINARY_DIR}/generated/apps/embedded_configs.h @ONLY)
 
-add_executable(hvio main.cpp cmd_compare.cpp cmd_demo.cpp cmd_eval.cpp cmd_run.cpp cmd_simulate.cpp
-                    progress.cpp)
+add_executable(hvio main.cpp cmd_compare.cpp cmd_demo.cpp cmd_eval.cpp cmd_import.cpp cmd_run.cpp
+                    cmd_simulate.cpp progress.cpp)
 target_include_directories(hvio PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(hvio PRIVATE hvio::io hvio::estimator hvio::sim hvio::eval CLI11::CLI11
                                    hvio_warnings)

@@ -16,6 +16,7 @@ void simulateScenario(const std::string& scenario, const std::vector<std::string
 void addRunCommand(CLI::App& app);
 void addEvalCommand(CLI::App& app);
 void addCompareCommand(CLI::App& app);
+void addImportCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 
 }  // namespace hvio::app

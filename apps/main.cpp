@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   hvio::app::addRunCommand(app);
   hvio::app::addEvalCommand(app);
   hvio::app::addCompareCommand(app);
+  hvio::app::addImportCommand(app);
   hvio::app::addDemoCommand(app);
 
   try {

@@ -67,4 +67,15 @@ void AslWriter::finish() {
                frame_t_ns_.size(), imu_.size(), rtk_.size());
 }
 
+void writeRtkDataset(const std::string& dir, const RtkCalibration& calibration,
+                     const std::vector<RtkSample>& samples, const std::string& comment) {
+  StagedDirectory staged(dir, "dataset", "--out");
+  const fs::path rtk0 = fs::path(staged.path()) / "mav0" / "rtk0";
+  fs::create_directories(rtk0);
+  writeRtkSensorYaml((rtk0 / "sensor.yaml").string(), calibration, comment);
+  writeRtkCsv((rtk0 / "data.csv").string(), samples);
+  staged.commit();
+  spdlog::info("wrote {} ({} RTK samples)", dir, samples.size());
+}
+
 }  // namespace hvio

@@ -40,4 +40,9 @@ class AslWriter {
   std::vector<NavState> ground_truth_;
 };
 
+// Writes an ASL folder holding only mav0/rtk0 (data.csv, sensor.yaml with the comment), whole or
+// not at all and with AslWriter's rule for replacing dir: e.g. an imported NMEA log.
+void writeRtkDataset(const std::string& dir, const RtkCalibration& calibration,
+                     const std::vector<RtkSample>& samples, const std::string& comment);
+
 }  // namespace hvio

@@ -113,7 +113,7 @@ void checkIncreasing(const CsvRow& row, int64_t previous_t_ns, int64_t t_ns) {
 
 bool RepeatedTimes::keep(int line, int64_t t_ns) {
   if (previous_t_ns_ && t_ns < *previous_t_ns_) {
-    throw InputError(path_, line, "column 1 (timestamp)",
+    throw InputError(path_, line, field_,
                      "timestamp " + std::to_string(t_ns) +
                          " decreases (previous row: " + std::to_string(*previous_t_ns_) + ")");
   }

@@ -68,7 +68,9 @@ void checkIncreasing(const CsvRow& row, int64_t previous_t_ns, int64_t t_ns);
 // before the previous row's is an InputError naming the file and line.
 class RepeatedTimes {
  public:
-  explicit RepeatedTimes(std::string path) : path_(std::move(path)) {}
+  // field names the time in errors.
+  explicit RepeatedTimes(std::string path, std::string field = "column 1 (timestamp)")
+      : path_(std::move(path)), field_(std::move(field)) {}
 
   // True if the row at t_ns (on line `line`) is kept, false if it repeats the previous time.
   bool keep(int line, int64_t t_ns);
@@ -78,6 +80,7 @@ class RepeatedTimes {
 
  private:
   std::string path_;
+  std::string field_;
   std::optional<int64_t> previous_t_ns_;
   int repeated_ = 0;
 };

@@ -12,7 +12,7 @@ namespace {
 TEST(Cli, HelpListsEverySubcommand) {
   const test::CliResult r = test::runHvio("--help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* cmd : {"simulate", "run", "eval", "compare", "demo"}) {
+  for (const char* cmd : {"simulate", "run", "eval", "compare", "import", "demo"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
   }
 }
