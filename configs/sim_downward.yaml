@@ -34,6 +34,8 @@ estimator:
     homography_ransac_px: 1.0
     pnp_ransac_px: 2.0
     max_scale_deviation: 0.5
+    homography_rotation: decomposition
+    fix_prior_normal: false
     velocity_huber_px_per_s: 5.0
     min_velocity_features: 10
   pixel_deviation:

@@ -22,11 +22,9 @@ int selectByNormal(const std::vector<PlaneMotion>& solutions, const std::vector<
   return best;
 }
 
-std::optional<HomographyEstimate> estimateHomography(const std::vector<Vec2>& xy_i,
-                                                     const std::vector<Vec2>& xy_j,
-                                                     const Vec3& n_prior_ci,
-                                                     double ransac_threshold, int min_inliers,
-                                                     std::string* failure) {
+std::optional<HomographyFit> fitHomography(const std::vector<Vec2>& xy_i,
+                                           const std::vector<Vec2>& xy_j, double ransac_threshold,
+                                           int min_inliers, std::string* failure) {
   const int needed = std::max(min_inliers, 4);
   if (static_cast<int>(xy_i.size()) < needed) {
     *failure = "only " + std::to_string(xy_i.size()) + " common features (need " +
@@ -46,10 +44,8 @@ std::optional<HomographyEstimate> estimateHomography(const std::vector<Vec2>& xy
     *failure = "homography RANSAC found no model";
     return std::nullopt;
   }
-  HomographyEstimate e;
+  HomographyFit e;
   cv::cv2eigen(H_cv, e.H_j_i);
-  std::vector<cv::Point2f> before;
-  std::vector<cv::Point2f> after;
   // OpenCV's mask comes from the best minimal-sample model, before its refinement on the
   // inliers; with noise that model misjudges the far points, so the inliers are re-decided by
   // eq. 21 under the refined H (the same one-sided transfer error RANSAC thresholds).
@@ -59,13 +55,31 @@ std::optional<HomographyEstimate> estimateHomography(const std::vector<Vec2>& xy
     if (!(p.z() > 0.0 && indicator < ransac_threshold)) continue;
     e.inliers.push_back(k);
     e.indicator.push_back(indicator);
-    before.emplace_back(static_cast<float>(xy_i[k].x()), static_cast<float>(xy_i[k].y()));
-    after.emplace_back(static_cast<float>(xy_j[k].x()), static_cast<float>(xy_j[k].y()));
   }
   if (static_cast<int>(e.inliers.size()) < needed) {
     *failure = "only " + std::to_string(e.inliers.size()) + " homography inliers of " +
                std::to_string(xy_i.size()) + " (need " + std::to_string(needed) + ")";
     return std::nullopt;
+  }
+  return e;
+}
+
+std::optional<HomographyEstimate> estimateHomography(const std::vector<Vec2>& xy_i,
+                                                     const std::vector<Vec2>& xy_j,
+                                                     const Vec3& n_prior_ci,
+                                                     double ransac_threshold, int min_inliers,
+                                                     std::string* failure) {
+  const auto fit = fitHomography(xy_i, xy_j, ransac_threshold, min_inliers, failure);
+  if (!fit) return std::nullopt;
+  HomographyEstimate e;
+  static_cast<HomographyFit&>(e) = *fit;
+  cv::Mat H_cv;
+  cv::eigen2cv(e.H_j_i, H_cv);
+  std::vector<cv::Point2f> before;
+  std::vector<cv::Point2f> after;
+  for (size_t k : e.inliers) {
+    before.emplace_back(static_cast<float>(xy_i[k].x()), static_cast<float>(xy_i[k].y()));
+    after.emplace_back(static_cast<float>(xy_j[k].x()), static_cast<float>(xy_j[k].y()));
   }
   std::vector<cv::Mat> rotations;
   std::vector<cv::Mat> translations;

@@ -21,10 +21,13 @@ struct PlaneMotion {
   Vec3 n_ci = Vec3::UnitZ();
 };
 
-struct HomographyEstimate {
-  Mat3 H_j_i = Mat3::Identity();       // p-bar_j ~ H p-bar_i (eq. 2), H(2, 2) = 1
-  std::vector<size_t> inliers;         // indices of the input correspondences
-  std::vector<double> indicator;       // eq. 21 of each inlier, normalized units
+struct HomographyFit {
+  Mat3 H_j_i = Mat3::Identity();  // p-bar_j ~ H p-bar_i (eq. 2), H(2, 2) = 1
+  std::vector<size_t> inliers;    // indices of the input correspondences
+  std::vector<double> indicator;  // eq. 21 of each inlier, normalized units
+};
+
+struct HomographyEstimate : HomographyFit {
   std::vector<PlaneMotion> solutions;  // all solutions of cv::decomposeHomographyMat
   std::vector<int> visible;            // those with every inlier in front of both cameras
   int chosen = -1;                     // index into solutions, by eq. 5
@@ -35,9 +38,16 @@ struct HomographyEstimate {
 int selectByNormal(const std::vector<PlaneMotion>& solutions, const std::vector<int>& candidates,
                    const Vec3& n_prior_ci);
 
+// Eq. 2 on correspondences xy_i[k] <-> xy_j[k] (normalized coordinates): H by RANSAC, the
+// inliers those with eq. 21 below ransac_threshold under the refined H. nullopt with *failure
+// set when there are fewer than min_inliers (at least 4) correspondences or inliers.
+std::optional<HomographyFit> fitHomography(const std::vector<Vec2>& xy_i,
+                                           const std::vector<Vec2>& xy_j, double ransac_threshold,
+                                           int min_inliers, std::string* failure);
+
 // Eq. 2-5 on correspondences xy_i[k] <-> xy_j[k] (normalized coordinates). n_prior_ci: the prior
 // plane normal in camera i in the PlaneMotion convention. Returns nullopt with *failure set when
-// there are fewer than min_inliers inliers or no solution has every inlier in front.
+// fitHomography fails or no solution has every inlier in front.
 std::optional<HomographyEstimate> estimateHomography(const std::vector<Vec2>& xy_i,
                                                      const std::vector<Vec2>& xy_j,
                                                      const Vec3& n_prior_ci,

@@ -1,5 +1,6 @@
 // Paper III.B-E on a window of keyframes: for each consecutive pair the homography's rotation,
-// up-to-scale translation and plane normal (eq. 2-5); the scale from the stereo PnP poses
+// up-to-scale translation and plane normal (eq. 2-5, or with homography_rotation: gyro the
+// gyro's rotation and the fitted translation and normal); the scale from the stereo PnP poses
 // (eq. 6-8); the chain from the first keyframe's IMU-only pose; then the gyroscope bias and the
 // velocity of every keyframe from the motion field of the plane (eq. 9-14).
 #include <algorithm>
@@ -10,6 +11,7 @@
 
 #include "core/statistics.h"
 #include "init/geometry.h"
+#include "init/gyro_homography.h"
 #include "init/homography.h"
 #include "init/methods.h"
 #include "init/motion_field.h"
@@ -40,6 +42,15 @@ std::optional<double> stereoPlaneDistance(const frontend::FrameFeatures& frame, 
   return median(d);
 }
 
+// R_cj_ci of the pre-integrated gyro from keyframe i to j = i + 1, corrected to keyframe i's
+// gyro bias (the IMU-only phase's static alignment).
+Mat3 gyroRotation(const WindowFrame& i, const WindowFrame& j, const SE3& T_b_c) {
+  imu::ImuBias bias = j.imu_from_previous->linearizationBias();
+  bias.gyro_radps = i.state.bias_gyro_radps;
+  const Quat q_bi_bj = j.imu_from_previous->corrected(bias).q_i_j;
+  return (T_b_c.quat().conjugate() * q_bi_bj * T_b_c.quat()).conjugate().toRotationMatrix();
+}
+
 }  // namespace
 
 InitResult initializeHomography(const InitParams& params, const std::vector<WindowFrame>& window,
@@ -48,7 +59,10 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
   const double focal_px = calibration.cam0.model.fu();
   InitResult result;
   // Eq. 2-5 for every pair: rotation R_cj_ci, t_bar = t_ci_cj / d_i (OpenCV's t is t_cj_ci / d_i;
-  // eq. 7 is written for t_ci_cj = -R_cj_ci^T t_cj_ci) and the normal in camera i.
+  // eq. 7 is written for t_ci_cj = -R_cj_ci^T t_cj_ci) and the normal in camera i. With the
+  // gyro's rotation the same quantities come from the homography's inliers by
+  // estimatePlaneMotionGivenRotation, and no decomposition is chosen.
+  const bool gyro = params.homography_rotation == HomographyRotation::kGyro;
   std::vector<PlaneMotion> motions;
   std::vector<Vec3> t_bar_ci_cj;
   for (size_t i = 0; i + 1 < window.size(); ++i) {
@@ -65,18 +79,37 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
     // World down points from the camera to the ground, as OpenCV's n (n^T p = d > 0).
     const Vec3 n_prior_ci = (window[i].state.q_w_b * T_b_c.quat()).conjugate() * Vec3(0, 0, -1);
     std::string failure;
-    const auto h =
-        estimateHomography(xy_i, xy_j, n_prior_ci, params.homography_ransac_px / focal_px,
-                           params.min_features, &failure);
-    if (!h) return failed(pair + ": " + failure);
-    motions.push_back(h->motion());
-    t_bar_ci_cj.push_back(-h->motion().R_cj_ci.transpose() * h->motion().t_over_d);
-    result.homography_inliers += static_cast<int>(h->inliers.size());
-    result.homography_indicator.insert(result.homography_indicator.end(), h->indicator.begin(),
-                                       h->indicator.end());
-    if (!result.chosen_solution.empty()) result.chosen_solution += ",";
-    result.chosen_solution += std::to_string(h->chosen);
+    const double threshold = params.homography_ransac_px / focal_px;
+    std::optional<HomographyFit> fit;
+    std::optional<PlaneMotion> motion;
+    if (gyro) {
+      fit = fitHomography(xy_i, xy_j, threshold, params.min_features, &failure);
+      if (fit) {
+        std::vector<Vec2> inliers_i;
+        std::vector<Vec2> inliers_j;
+        for (size_t k : fit->inliers) {
+          inliers_i.push_back(xy_i[k]);
+          inliers_j.push_back(xy_j[k]);
+        }
+        motion = estimatePlaneMotionGivenRotation(inliers_i, inliers_j,
+                                                  gyroRotation(window[i], window[i + 1], T_b_c),
+                                                  n_prior_ci, params.fix_prior_normal, &failure);
+      }
+    } else if (const auto h = estimateHomography(xy_i, xy_j, n_prior_ci, threshold,
+                                                 params.min_features, &failure)) {
+      fit = *h;
+      motion = h->motion();
+      if (!result.chosen_solution.empty()) result.chosen_solution += ",";
+      result.chosen_solution += std::to_string(h->chosen);
+    }
+    if (!motion) return failed(pair + ": " + failure);
+    motions.push_back(*motion);
+    t_bar_ci_cj.push_back(-motion->R_cj_ci.transpose() * motion->t_over_d);
+    result.homography_inliers += static_cast<int>(fit->inliers.size());
+    result.homography_indicator.insert(result.homography_indicator.end(), fit->indicator.begin(),
+                                       fit->indicator.end());
   }
+  if (gyro) result.chosen_solution = "gyro";
 
   // Eq. 6-8. PnP against the stereo points gives the metric camera poses T_w_c (eq. 6's T_w_cj;
   // the T_w_bi it is related to is the PnP estimate of keyframe i), so eq. 7's

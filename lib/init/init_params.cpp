@@ -17,6 +17,16 @@ InitParams loadInitParams(const ConfigSection& section) {
   section.get("homography_ransac_px", &p.homography_ransac_px, greaterThan(0.0));
   section.get("pnp_ransac_px", &p.pnp_ransac_px, greaterThan(0.0));
   section.get("max_scale_deviation", &p.max_scale_deviation, greaterThan(0.0));
+  section.getEnum<HomographyRotation>(
+      "homography_rotation",
+      {{"decomposition", HomographyRotation::kDecomposition}, {"gyro", HomographyRotation::kGyro}},
+      &p.homography_rotation);
+  // The decomposition's normal is its own; a key that would do nothing is a mistake.
+  section.get("fix_prior_normal", &p.fix_prior_normal,
+              Check<bool>{[&p](bool fix) {
+                            return !fix || p.homography_rotation == HomographyRotation::kGyro;
+                          },
+                          "needs homography_rotation: gyro"});
   section.get("velocity_huber_px_per_s", &p.velocity_huber_px_per_s, greaterThan(0.0));
   // Three unknowns of the velocity need at least two features (two equations each).
   section.get("min_velocity_features", &p.min_velocity_features, atLeast(2));

@@ -7,6 +7,12 @@ namespace hvio::init {
 
 enum class InitMethod { kHomography, kPnp };
 
+// Where the homography method's rotation between keyframes comes from.
+enum class HomographyRotation {
+  kDecomposition,  // the decomposition of H (eq. 3-5), the paper as published
+  kGyro,           // the bias-corrected gyro pre-integration (gyro_homography.h), hvio's
+};
+
 struct InitParams {
   InitMethod method = InitMethod::kHomography;
   // Initialization starts when the body is this high above its start (paper III.C: "a pre-set
@@ -27,6 +33,12 @@ struct InitParams {
   // Eq. 8's scale (the first keyframe's plane distance in metres) farther than this fraction
   // from the distance its stereo points measure (their median) is absurd: failure.
   double max_scale_deviation = 0.5;
+  // The decomposition's rotation, normal and translation are ambiguous to first order when the
+  // camera moves along the plane normal (a vertical climb); with the gyro's rotation H - R =
+  // (t / d) n^T is fitted for t / d and n, which that motion does not make ambiguous.
+  HomographyRotation homography_rotation = HomographyRotation::kDecomposition;
+  // Gyro only: keep the prior normal (eq. 4) and fit t / d alone.
+  bool fix_prior_normal = false;
   // Motion-field velocity (eq. 9-14): Huber threshold on the normalized velocity residual, in
   // pixels per second (the front end's finite-difference velocity has ~0.15 px / 0.05 s = 3
   // px/s of noise), and the fewest features with a velocity below which the keyframe keeps its

@@ -27,7 +27,8 @@ struct InitResult {
 
   // Diagnostics for run.json "init".
   // Homography: the index (into cv::decomposeHomographyMat's four) chosen by eq. 5 for each
-  // keyframe pair, oldest first, comma-separated ("1,1,0,..."); "pnp" for PnP.
+  // keyframe pair, oldest first, comma-separated ("1,1,0,..."); "gyro" when the rotations are the
+  // gyro's (homography_rotation: gyro, nothing is decomposed); "pnp" for PnP.
   std::string chosen_solution;
   // Homography: eq. 8's s, stacked over the window's pairs, which with OpenCV's normalization
   // (t / d) is the first keyframe's camera distance to the ground plane in metres; empty for PnP.

@@ -29,6 +29,7 @@ TEST(EstimatorConfigs, AllLoadWithKnownKeys) {
        {Case{"sim_downward.yaml", InitMethod::kHomography, PixelDeviationMode::kDynamic},
         Case{"euroc.yaml", InitMethod::kPnp, PixelDeviationMode::kDynamic},
         Case{"paper.yaml", InitMethod::kHomography, PixelDeviationMode::kDynamic},
+        Case{"paper_refined.yaml", InitMethod::kHomography, PixelDeviationMode::kDynamic},
         Case{"baseline.yaml", InitMethod::kPnp, PixelDeviationMode::kFixed},
         Case{"homography_fixed.yaml", InitMethod::kHomography, PixelDeviationMode::kFixed},
         Case{"pnp_dynamic.yaml", InitMethod::kPnp, PixelDeviationMode::kDynamic}}) {
@@ -37,6 +38,17 @@ TEST(EstimatorConfigs, AllLoadWithKnownKeys) {
     EXPECT_EQ(p.pixel_deviation.mode, c.mode) << c.file;
     EXPECT_EQ(p.pixel_deviation.fixed_px, 1.5) << c.file;
   }
+}
+
+// The paper as published, and paper_refined: the paper plus hvio's corrections (DESIGN §8).
+TEST(EstimatorConfigs, PaperRefinedIsThePaperWithTheCorrections) {
+  const EstimatorParams paper = load("paper.yaml");
+  const EstimatorParams refined = load("paper_refined.yaml");
+  EXPECT_EQ(paper.init.homography_rotation, init::HomographyRotation::kDecomposition);
+  EXPECT_EQ(refined.init.homography_rotation, init::HomographyRotation::kGyro);
+  EXPECT_FALSE(refined.init.fix_prior_normal);
+  EXPECT_EQ(refined.init.start_height_m, paper.init.start_height_m);
+  EXPECT_EQ(refined.pixel_deviation.mode, paper.pixel_deviation.mode);
 }
 
 TEST(EstimatorConfigs, TheDefaultConfigListsTheDefaults) {

@@ -23,18 +23,28 @@ TEST(InitParams, DefaultsAreTheDefaultConfigs) {
   EXPECT_EQ(file.homography_ransac_px, code.homography_ransac_px);
   EXPECT_EQ(file.pnp_ransac_px, code.pnp_ransac_px);
   EXPECT_EQ(file.max_scale_deviation, code.max_scale_deviation);
+  EXPECT_EQ(file.homography_rotation, code.homography_rotation);
+  EXPECT_EQ(file.fix_prior_normal, code.fix_prior_normal);
+  // The paper as published by default.
+  EXPECT_EQ(code.homography_rotation, HomographyRotation::kDecomposition);
+  EXPECT_FALSE(code.fix_prior_normal);
   EXPECT_EQ(file.velocity_huber_px_per_s, code.velocity_huber_px_per_s);
   EXPECT_EQ(file.min_velocity_features, code.min_velocity_features);
   const InitParams p = load("estimator: {init: {method: pnp, homography_ransac_px: 2.5}}");
   EXPECT_EQ(p.method, InitMethod::kPnp);
   EXPECT_EQ(p.homography_ransac_px, 2.5);
+  const InitParams g =
+      load("estimator: {init: {homography_rotation: gyro, fix_prior_normal: true}}");
+  EXPECT_EQ(g.homography_rotation, HomographyRotation::kGyro);
+  EXPECT_TRUE(g.fix_prior_normal);
 }
 
 TEST(InitParams, BadValuesNameTheKey) {
   for (const std::string key :
        {"start_height_m: -1", "min_features: 3", "min_pnp_points: 2", "homography_ransac_px: 0",
         "pnp_ransac_px: -2", "max_scale_deviation: 0", "velocity_huber_px_per_s: 0",
-        "min_velocity_features: 1"}) {
+        "min_velocity_features: 1", "homography_rotation: imu", "fix_prior_normal: 3",
+        "fix_prior_normal: true"}) {
     const std::string name = key.substr(0, key.find(':'));
     const InputError e = test::expectInputError([&] { load("estimator: {init: {" + key + "}}"); });
     EXPECT_NE(std::string(e.what()).find("estimator.init." + name), std::string::npos) << e.what();

@@ -131,6 +131,76 @@ TEST(HomographyInitializer, HalfPixelNoise) {
   for (double ind : r.homography_indicator) EXPECT_LT(ind, 1.0 / s.calib.cam0.model.fu());
 }
 
+InitParams gyroParams(bool fix_prior_normal) {
+  InitParams p;
+  p.homography_rotation = HomographyRotation::kGyro;
+  p.fix_prior_normal = fix_prior_normal;
+  return p;
+}
+
+TEST(GyroHomographyInitializer, NoiseFreeRecoversPosesScaleAndVelocities) {
+  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  const InitResult r = initialize(gyroParams(false), s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  const Errors e = maxErrors(r, s);
+  std::printf("gyro-aided, noise-free: max errors %.2e m, %.2e rad, %.2e m/s, bias %.2e rad/s\n",
+              e.position_m, e.rotation_rad, e.velocity_mps, r.bias.gyro_radps.norm());
+  // The rotations are the pre-integration's, whose mid-point rule leaves ~1e-7 rad per pair on
+  // the rocking motion (HomographyInitializer.NoiseFreeRecoversPosesScaleAndVelocities): chained
+  // over 9 pairs and turned into the fitted translations and normals (divided by |t| / d ~ 0.2),
+  // ~1e-6; bounds 1e-5.
+  EXPECT_LT(e.position_m, 1e-5);
+  EXPECT_LT(e.rotation_rad, 1e-5);
+  EXPECT_LT(e.velocity_mps, 1e-4);
+  ASSERT_TRUE(r.scale);
+  EXPECT_NEAR(*r.scale, firstPlaneDistance(s), 1e-5);
+  EXPECT_EQ(r.chosen_solution, "gyro");
+  EXPECT_EQ(r.homography_inliers, static_cast<int>(r.homography_indicator.size()));
+  EXPECT_GT(r.homography_inliers, 0);
+}
+
+TEST(GyroHomographyInitializer, FixedPriorNormalCarriesTheAttitudeError) {
+  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  const InitResult r = initialize(gyroParams(true), s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  const Errors e = maxErrors(r, s);
+  std::printf("gyro-aided, prior normal fixed, noise-free: max errors %.2e m, %.2e rad\n",
+              e.position_m, e.rotation_rad);
+  // The rotations are still the gyro's; the prior normals come from the IMU-only attitudes,
+  // 0.01 rad off for frames 1.. (synthetic_window.h), which the fitted translations absorb:
+  // an error well above the free normal's and below the 0.01 rad times the 0.2-0.4 m steps
+  // summed over 9 pairs, ~3 cm (measured 0.9 mm: the step's direction hardly depends on n).
+  EXPECT_LT(e.rotation_rad, 1e-5);
+  EXPECT_GT(e.position_m, 1e-4);
+  EXPECT_LT(e.position_m, 0.05);
+}
+
+TEST(GyroHomographyInitializer, HalfPixelNoise) {
+  test::SyntheticOptions o;
+  o.noise_px = 0.5;
+  o.velocity_noise_px_per_s = 3.0;
+  const test::SyntheticWindow s = test::makeSyntheticWindow(o);
+  const InitResult decomposition =
+      initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
+  const InitResult r = initialize(gyroParams(false), s.window, s.calib, kGravity);
+  ASSERT_TRUE(decomposition.success) << decomposition.failure;
+  ASSERT_TRUE(r.success) << r.failure;
+  const Errors d = maxErrors(decomposition, s);
+  const Errors e = maxErrors(r, s);
+  std::printf(
+      "0.5 px, max errors: decomposition %.3f m, %.4f rad, %.3f m/s; gyro-aided %.3f m, %.1e "
+      "rad, %.3f m/s\n",
+      d.position_m, d.rotation_rad, d.velocity_mps, e.position_m, e.rotation_rad, e.velocity_mps);
+  // The attitudes are the pre-integrated gyro's (exact samples here), not the chained
+  // decompositions' (up to 0.07 rad, HomographyInitializer.HalfPixelNoise).
+  EXPECT_LT(e.rotation_rad, 1e-5);
+  EXPECT_LT(e.rotation_rad, 0.01 * d.rotation_rad);
+  // Position: the per-pair translations (~1 cm, test_homography) summed over 9 pairs without the
+  // attitude error's lever: bound 0.1 m.
+  EXPECT_LT(e.position_m, 0.1);
+  EXPECT_LT(e.velocity_mps, 0.3);
+}
+
 TEST(PnpInitializer, NoiseFreeRecoversPosesAndKeepsImuVelocities) {
   const test::SyntheticWindow s = test::makeSyntheticWindow({});
   const InitResult r = initialize(params(InitMethod::kPnp), s.window, s.calib, kGravity);
