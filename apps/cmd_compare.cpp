@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include "apps/commands.h"
 #include "apps/eval_flags.h"
@@ -22,6 +24,10 @@ void addCompareCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--out", options->out_dir, "output folder")->required();
   cmd->add_option("--set", options->overrides, "key=value override for every run (repeatable)");
+  options->jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  cmd->add_option("--jobs", options->jobs,
+                  "runs at once, each its own `hvio run` process (default: the number of cores)")
+      ->default_val(options->jobs);
   cmd->add_option("--runner", options->executable,
                   "executable that provides `run` (default: this hvio)")
       ->group("");  // for tests and for comparing against another build

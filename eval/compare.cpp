@@ -1,9 +1,14 @@
 #include "eval/compare.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <mutex>
 #include <ostream>
+#include <thread>
 
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
@@ -242,6 +247,79 @@ std::vector<std::string> uniqueNames(const std::vector<std::string>& paths, bool
   return names;
 }
 
+// One (dataset, config) run: what to start, and its row once done.
+struct PlannedRun {
+  std::string dataset_dir;
+  std::vector<std::string> argv;
+  CompareRow row;
+};
+
+std::vector<std::string> runArguments(const std::string& executable, const std::string& dataset,
+                                      const std::string& config, const std::string& run_dir,
+                                      const std::vector<std::string>& overrides) {
+  std::vector<std::string> argv = {executable};
+  // The run gets this process's -q or -v: `hvio -q compare` quiets its runs too.
+  if (spdlog::get_level() >= spdlog::level::warn) {
+    argv.push_back("-q");
+  } else if (spdlog::get_level() <= spdlog::level::debug) {
+    argv.push_back("-v");
+  }
+  argv.insert(argv.end(), {"run", "--dataset", dataset, "--config", config, "--out", run_dir});
+  for (const std::string& s : overrides) argv.insert(argv.end(), {"--set", s});
+  return argv;
+}
+
+// Runs `hvio run` as a child process and evaluates its output into run->row. Touches only its
+// own run folder, so several may run at once.
+void executeRun(const EvalOptions& eval_options, PlannedRun* run) {
+  CompareRow& row = run->row;
+  std::error_code ec;
+  // A stale run from an earlier comparison must not be evaluated in place of a failed one.
+  fs::remove_all(row.run_dir, ec);
+  const int rc = runProcess(run->argv);
+  if (rc != 0) {
+    row.failure = fmt::format("hvio run exited with {}", rc);
+  } else {
+    EvalOptions eval = eval_options;
+    eval.dataset_dir = run->dataset_dir;
+    eval.run_dir = row.run_dir;
+    eval.out_dir = (fs::path(row.run_dir) / "eval").string();
+    try {
+      row.metrics = evaluateRun(eval).metrics;
+      row.eval_dir = eval.out_dir;
+    } catch (const std::exception& e) {
+      // One unreadable run must not lose the other rows.
+      row.failure = std::string("evaluation failed: ") + e.what();
+    }
+  }
+  if (!row.metrics) spdlog::error("{} on {}: {}", row.config, row.dataset, row.failure);
+}
+
+// Calls task(i) for every i in [0, count) on up to `jobs` threads (this one among them), each
+// taking the next index when it is done with one. The first exception a task throws is rethrown
+// here once every thread has stopped.
+void forEachParallel(size_t count, int jobs, const std::function<void(size_t)>& task) {
+  std::atomic<size_t> next{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  const auto work = [&] {
+    for (size_t i = next++; i < count; i = next++) {
+      try {
+        task(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  const size_t threads = std::min(count, static_cast<size_t>(jobs));
+  std::vector<std::thread> helpers;
+  for (size_t t = 1; t < threads; ++t) helpers.emplace_back(work);
+  work();
+  for (std::thread& t : helpers) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
 }  // namespace
 
 CompareValues compareValues(const std::optional<Metrics>& metrics) {
@@ -288,6 +366,10 @@ CompareResult runComparison(const CompareOptions& options) {
     throw InputError("--dataset", 0, "--dataset", "at least one needed");
   if (options.configs.empty()) throw InputError("--config", 0, "--config", "at least one needed");
   if (options.out_dir.empty()) throw InputError("--out", 0, "--out", "required");
+  if (options.jobs < 1) {
+    throw InputError("--jobs", 0, "--jobs",
+                     "must be at least 1, not " + std::to_string(options.jobs));
+  }
   for (const std::string& c : options.configs) {
     if (!fs::is_regular_file(c)) throw InputError(c, 0, "--config", "config file does not exist");
   }
@@ -299,53 +381,34 @@ CompareResult runComparison(const CompareOptions& options) {
   fs::create_directories(out / "runs", ec);
   if (ec) throw InputError(options.out_dir, 0, "--out", "cannot create: " + ec.message());
 
-  CompareResult result;
-  const size_t total = options.datasets.size() * options.configs.size();
+  // Every run is planned here, on this thread, so that the workers only fill in their own row.
   const std::vector<std::string> dataset_names = uniqueNames(options.datasets, false);
   const std::vector<std::string> config_names = uniqueNames(options.configs, true);
+  std::vector<PlannedRun> plan;
   for (size_t d = 0; d < options.datasets.size(); ++d) {
-    const std::string& dataset = options.datasets[d];
     for (size_t c = 0; c < options.configs.size(); ++c) {
-      const std::string& config = options.configs[c];
-      CompareRow row;
-      row.dataset = dataset_names[d];
-      row.config = config_names[c];
-      row.run_dir = (out / "runs" / (row.dataset + "__" + row.config)).string();
-      // A stale run from an earlier comparison must not be evaluated in place of a failed one.
-      fs::remove_all(row.run_dir, ec);
-      std::vector<std::string> argv = {options.executable};
-      // The run gets this process's -q or -v: `hvio -q compare` quiets its runs too.
-      if (spdlog::get_level() >= spdlog::level::warn) {
-        argv.push_back("-q");
-      } else if (spdlog::get_level() <= spdlog::level::debug) {
-        argv.push_back("-v");
-      }
-      argv.insert(argv.end(),
-                  {"run", "--dataset", dataset, "--config", config, "--out", row.run_dir});
-      for (const std::string& s : options.overrides) argv.insert(argv.end(), {"--set", s});
-      spdlog::info("[{}/{}] run {} on {}", result.rows.size() + 1, total, row.config, row.dataset);
-      const int rc = runProcess(argv);
-      if (rc != 0) {
-        row.failure = fmt::format("hvio run exited with {}", rc);
-      } else {
-        EvalOptions eval = options.eval;
-        eval.dataset_dir = dataset;
-        eval.run_dir = row.run_dir;
-        eval.out_dir = (fs::path(row.run_dir) / "eval").string();
-        try {
-          row.metrics = evaluateRun(eval).metrics;
-          row.eval_dir = eval.out_dir;
-        } catch (const std::exception& e) {
-          // One unreadable run must not lose the other rows.
-          row.failure = std::string("evaluation failed: ") + e.what();
-        }
-      }
-      if (!row.metrics) {
-        ++result.failed;
-        spdlog::error("{} on {}: {}", row.config, row.dataset, row.failure);
-      }
-      result.rows.push_back(row);
+      PlannedRun run;
+      run.dataset_dir = options.datasets[d];
+      run.row.dataset = dataset_names[d];
+      run.row.config = config_names[c];
+      run.row.run_dir = (out / "runs" / (run.row.dataset + "__" + run.row.config)).string();
+      run.argv = runArguments(options.executable, run.dataset_dir, options.configs[c],
+                              run.row.run_dir, options.overrides);
+      plan.push_back(std::move(run));
     }
+  }
+
+  // The workers take the runs in plan order: i + 1 counts them as they start.
+  forEachParallel(plan.size(), options.jobs, [&](size_t i) {
+    PlannedRun& run = plan[i];
+    spdlog::info("[{}/{}] run {} on {}", i + 1, plan.size(), run.row.config, run.row.dataset);
+    executeRun(options.eval, &run);
+  });
+
+  CompareResult result;
+  for (PlannedRun& run : plan) {
+    if (!run.row.metrics) ++result.failed;
+    result.rows.push_back(std::move(run.row));
   }
   writeComparison(result.rows, options.out_dir);
   result.compare_md = (out / "compare.md").string();

@@ -44,6 +44,7 @@ struct CompareOptions {
   std::vector<std::string> overrides;  // --set key=value, passed to every run
   std::string out_dir;
   std::string executable = "/proc/self/exe";  // the hvio binary that provides `run`
+  int jobs = 1;      // runs at once, each its own child process (with its evaluation); at least 1
   EvalOptions eval;  // frame, align, params, plots; its dataset/run/out fields are set per run
 };
 
@@ -56,10 +57,13 @@ struct CompareResult {
 };
 
 // Runs `<executable> [-q|-v] run --dataset D --config C --out OUT/runs/<dataset>__<config>
-// [--set ...]` (-q or -v after the log level) for every pair, evaluates each successful run into
-// its run folder's eval/, then writes the comparison. A failed run (non-zero exit, or an evaluation
-// error) is a row marked failed; the others are still written. Throws InputError only for bad
-// options (no dataset, no config).
+// [--set ...]` (-q or -v after the log level) for every pair, and with sweeps for every
+// combination of swept values (config `<config>@K=V`, its values passed as more --set),
+// options.jobs at a time; evaluates each successful run into its run folder's eval/, then writes
+// the comparison. The rows are in (dataset, config, sweep) order whatever order the runs finish in.
+// A failed run (non-zero exit, or an evaluation error) is a row marked failed; the others are still
+// written. Throws InputError, before any run, only for bad options (no dataset, no config,
+// jobs < 1, a bad sweep, a config that check_config refuses).
 CompareResult runComparison(const CompareOptions& options);
 
 }  // namespace hvio::eval

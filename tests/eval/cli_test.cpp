@@ -53,6 +53,9 @@ TEST(Cli, CompareWithAFailingRunExitsOneAndWritesTheTable) {
   EXPECT_EQ(hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/missing.yaml",
                   "--out", dir + "/cmp"}),
             2);
+  EXPECT_EQ(hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/a.yaml", "--out",
+                  dir + "/cmp", "--jobs", "0"}),
+            2);
 }
 
 }  // namespace

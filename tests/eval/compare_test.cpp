@@ -272,6 +272,59 @@ TEST(Compare, SameNamedDatasetsAndConfigsGetDistinctRunFolders) {
   EXPECT_EQ(r.rows[3].run_dir, dir + "/out/runs/dataset_2__good_2");
 }
 
+// With several jobs the rows come in the same (dataset, config) order with the same numbers,
+// whichever run finishes first; a failed run keeps its row.
+TEST(Compare, SeveralJobsWriteTheSameTablesAsOne) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/a/takeoff");
+  test::writeFixture(dir + "/b/lawn");
+  fs::rename(dir + "/b/lawn/dataset", dir + "/b/lawn_dataset");
+  CompareOptions o = options(dir);
+  o.datasets = {dir + "/a/takeoff/dataset", dir + "/b/lawn_dataset"};
+  o.executable = fakeRun(dir, dir + "/a/takeoff/run");
+  std::vector<std::string> md, csv;
+  for (const int jobs : {1, 3}) {
+    o.jobs = jobs;
+    const CompareResult r = runComparison(o);
+    EXPECT_EQ(r.failed, 2u);
+    ASSERT_EQ(r.rows.size(), 4u);
+    EXPECT_EQ(r.rows[1].config, "bad");
+    EXPECT_EQ(r.rows[2].dataset, "lawn_dataset");
+    md.push_back(readAll(r.compare_md));
+    csv.push_back(readAll(r.compare_csv));
+  }
+  EXPECT_EQ(md[0], md[1]);
+  EXPECT_EQ(csv[0], csv[1]);
+  EXPECT_NE(md[0].find("| lawn_dataset | bad | failed |"), std::string::npos) << md[0];
+}
+
+// Each run of a pair waits for the other to start: it succeeds only if both run at once.
+TEST(Compare, JobsRunAtTheSameTime) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  const std::string runner = dir + "/meet_hvio";
+  std::ofstream(runner) << "#!/bin/sh\n"
+                           "touch '"
+                        << dir
+                        << "/started_'$$\n"
+                           "i=0\n"
+                           "while [ $(ls '"
+                        << dir
+                        << "' | grep -c '^started_') -lt 2 ]; do\n"
+                           "  i=$((i + 1)); [ $i -gt 200 ] && exit 4; sleep 0.05\n"
+                           "done\n"
+                           "exec '"
+                        << fakeRun(dir, dir + "/fx/run") << "' \"$@\"\n";
+  fs::permissions(runner, fs::perms::owner_all);
+  CompareOptions o = options(dir);
+  o.configs = {dir + "/good.yaml", dir + "/good2.yaml"};
+  std::ofstream(dir + "/good2.yaml") << "base: x.yaml\n";
+  o.executable = runner;
+  o.jobs = 2;
+  const CompareResult r = runComparison(o);
+  EXPECT_EQ(r.failed, 0u) << (r.rows.empty() ? "" : r.rows[0].failure);
+}
+
 TEST(Compare, BadOptionsAreInputErrors) {
   const std::string dir = testDir();
   test::writeFixture(dir + "/fx");
@@ -293,6 +346,16 @@ TEST(Compare, BadOptionsAreInputErrors) {
   o = options(dir);
   o.out_dir = dir + "/good.yaml/out";  // below a file
   EXPECT_THROW(runComparison(o), InputError);
+  for (const int jobs : {0, -2}) {
+    o = options(dir);
+    o.jobs = jobs;
+    try {
+      runComparison(o);
+      ADD_FAILURE() << "jobs " << jobs << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "--jobs");
+    }
+  }
 }
 
 }  // namespace
