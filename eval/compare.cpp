@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/statistics.h"
 #include "eval/process.h"
+#include "eval/significance.h"
 #include "io/atomic_file.h"
 
 namespace hvio::eval {
@@ -123,10 +124,21 @@ void writeChanges(std::ostream& out, const std::vector<CompareRow>& rows,
   for (const std::string& s : sentences) out << s << '\n';
 }
 
+// "[low, high] %" of an interval of changes in %.
+std::string interval(const std::optional<Interval>& ci) {
+  return ci ? fmt::format("[{:+.1f}, {:+.1f}] %", ci->low, ci->high) : std::string("n/a");
+}
+
+std::string pValue(const std::optional<double>& p) {
+  if (!p) return "n/a";
+  return *p < 0.001 ? std::string("< 0.001") : fmt::format("{:.3f}", *p);
+}
+
 // One line per config over all datasets: how often it ran and initialized, the median of each
 // metric, and against the first config on the datasets where both have an ATE: the median change
-// and on how many it was lower. With several seeds of a scenario this says whether a difference
-// is systematic or one dataset's luck.
+// with its bootstrap 95 % interval, on how many it was lower and the Wilcoxon signed-rank p of the
+// paired ATE differences (eval/significance.h). With several seeds of a scenario this says
+// whether a difference is systematic or one dataset's luck.
 void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
                   const std::map<std::string, const CompareRow*>& base, const std::string& first) {
   std::vector<std::string> configs;
@@ -136,15 +148,17 @@ void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
     }
   }
   out << "\n## Summary over datasets (medians)\n\n";
-  writeMdHeader(out, {"config", "runs ok", "initialized"},
-                {"ATE change vs " + first, "ATE lower than " + first}, true);
+  writeMdHeader(
+      out, {"config", "runs ok", "initialized"},
+      {"ATE change vs " + first, "ATE change 95 % CI", "ATE lower than " + first, "Wilcoxon p"},
+      true);
   const auto medianOf = [](const std::vector<double>& v) {
     return v.empty() ? std::optional<double>() : std::optional<double>(median(v));
   };
   for (const std::string& config : configs) {
-    size_t runs = 0, ok = 0, initialized_runs = 0, paired = 0, lower = 0;
+    size_t runs = 0, ok = 0, initialized_runs = 0, lower = 0;
     std::vector<std::vector<double>> values(columns().size());
-    std::vector<double> change_percent;
+    std::vector<double> change_percent, difference_m;
     for (const CompareRow& r : rows) {
       if (r.config != config) continue;
       ++runs;
@@ -160,15 +174,21 @@ void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
       const std::optional<double> b = compareValues(it->second->metrics).ate_rmse_m;
       const std::optional<double> change = relativeChangePercent(b, v.ate_rmse_m);
       if (!change) continue;
-      ++paired;
       change_percent.push_back(*change);
+      difference_m.push_back(*v.ate_rmse_m - *b);
       if (*v.ate_rmse_m < *b) ++lower;
     }
     out << "| " << config << " | " << ok << '/' << runs << " | " << initialized_runs << '/' << runs
         << " |";
     for (const std::vector<double>& v : values) out << ' ' << number(medianOf(v), 3, "n/a") << " |";
-    out << ' ' << (config == first ? std::string() : percent(medianOf(change_percent))) << " | "
-        << (config == first ? std::string() : fmt::format("{}/{}", lower, paired)) << " |\n";
+    if (config == first) {
+      out << "  |  |  |  |\n";
+      continue;
+    }
+    out << ' ' << percent(medianOf(change_percent)) << " | "
+        << interval(bootstrapMedianInterval(change_percent)) << " | "
+        << fmt::format("{}/{}", lower, change_percent.size()) << " | "
+        << pValue(wilcoxonSignedRankP(difference_m)) << " |\n";
   }
 }
 

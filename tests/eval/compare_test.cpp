@@ -91,7 +91,7 @@ TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
       std::string::npos)
       << md;
   EXPECT_NE(md.find("| paper | 2/2 | 2/2 | 1.000 | 1.000 | 1.000 | 1.000 | 1.000 | 2.000 | -50.0 % "
-                    "| 1/1 |"),
+                    "| [-50.0, -50.0] % | 1/1 | 1.000 |"),
             std::string::npos)
       << md;
 
@@ -112,6 +112,30 @@ TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
   EXPECT_EQ(csv[3][col("status")], "failed");
   EXPECT_EQ(csv[3][col("ate_rmse_m")], "");
   EXPECT_EQ(csv[4][col("change_ate_rmse_m_percent")], "");
+}
+
+// Six datasets, all with a lower ATE for paper: the exact two-sided Wilcoxon p is 2 / 2^6; the
+// upper median of the changes is -20 %, its bootstrap interval lies within their range.
+TEST(Compare, SummaryGivesTheIntervalAndTheWilcoxonP) {
+  const std::string dir = testDir();
+  std::vector<CompareRow> rows;
+  const std::vector<double> paper_ate = {0.5, 0.6, 0.7, 0.8, 0.9, 0.95};
+  for (size_t d = 0; d < paper_ate.size(); ++d) {
+    const std::string dataset = "seed" + std::to_string(d);
+    rows.push_back({dataset, "baseline", "", "", metrics(0.1, 0.1, 0.1, 1.0), ""});
+    rows.push_back({dataset, "paper", "", "", metrics(0.1, 0.1, 0.1, paper_ate[d]), ""});
+  }
+  writeComparison(rows, dir);
+  const std::string md = readAll(dir + "/compare.md");
+  EXPECT_NE(md.find("| ATE change vs baseline | ATE change 95 % CI | ATE lower than baseline | "
+                    "Wilcoxon p |"),
+            std::string::npos)
+      << md;
+  const auto at = md.find("| paper | 6/6 |");
+  ASSERT_NE(at, std::string::npos) << md;
+  const std::string line = md.substr(at, md.find('\n', at) - at);
+  EXPECT_NE(line.find("| -20.0 % | ["), std::string::npos) << line;
+  EXPECT_NE(line.find("] % | 6/6 | 0.031 |"), std::string::npos) << line;
 }
 
 // A stand-in for `hvio run`: copies a prepared run into --out, fails for configs named *bad*,
