@@ -7,7 +7,9 @@
 
 #include "apps/commands.h"
 #include "apps/eval_flags.h"
+#include "estimator/estimator_params.h"
 #include "eval/compare.h"
+#include "io/config.h"
 
 namespace hvio::app {
 
@@ -24,6 +26,15 @@ void addCompareCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--out", options->out_dir, "output folder")->required();
   cmd->add_option("--set", options->overrides, "key=value override for every run (repeatable)");
+  cmd->add_option("--sweep", options->sweeps,
+                  "KEY=V1,V2,...: a run of every config per value (repeatable: per combination)");
+  options->check_config = [](const std::string& config_file,
+                             const std::vector<std::string>& overrides) {
+    // As `hvio run` loads a config (estimator/run.cpp): every key known, every value well typed.
+    const Config config = Config::fromFile(config_file, overrides);
+    estimator::loadEstimatorParams(config);
+    config.checkAllKeysUsed();
+  };
   options->jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   cmd->add_option("--jobs", options->jobs,
                   "runs at once, each its own `hvio run` process (default: the number of cores)")

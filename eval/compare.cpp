@@ -17,6 +17,7 @@
 #include "core/statistics.h"
 #include "eval/process.h"
 #include "eval/significance.h"
+#include "eval/sweep.h"
 #include "io/atomic_file.h"
 
 namespace hvio::eval {
@@ -315,6 +316,27 @@ void executeRun(const EvalOptions& eval_options, PlannedRun* run) {
   if (!row.metrics) spdlog::error("{} on {}: {}", row.config, row.dataset, row.failure);
 }
 
+// Every config with --set, then with each swept value, as its run will load it, so that a bad
+// config or sweep stops the comparison before its first run. A sweep's value is checked on its
+// own (the keys of several sweeps are distinct, their values independent).
+void checkConfigs(const CompareOptions& options, const std::vector<Sweep>& sweeps) {
+  for (const std::string& config : options.configs) {
+    options.check_config(config, options.overrides);
+    for (const Sweep& sweep : sweeps) {
+      for (const std::string& value : sweep.values) {
+        std::vector<std::string> overrides = options.overrides;
+        overrides.push_back(sweep.key + "=" + value);
+        try {
+          options.check_config(config, overrides);
+        } catch (const InputError& e) {
+          throw InputError("--sweep", 0, sweep.key,
+                           "value '" + value + "' with " + config + ": " + e.what());
+        }
+      }
+    }
+  }
+}
+
 // Calls task(i) for every i in [0, count) on up to `jobs` threads (this one among them), each
 // taking the next index when it is done with one. The first exception a task throws is rethrown
 // here once every thread has stopped.
@@ -396,6 +418,10 @@ CompareResult runComparison(const CompareOptions& options) {
   for (const std::string& d : options.datasets) {
     if (!fs::is_directory(d)) throw InputError(d, 0, "--dataset", "dataset folder does not exist");
   }
+  std::vector<Sweep> sweeps;
+  for (const std::string& s : options.sweeps) sweeps.push_back(parseSweep(s));
+  const std::vector<SweepPoint> points = sweepPoints(sweeps);
+  if (options.check_config) checkConfigs(options, sweeps);
   const fs::path out(options.out_dir);
   std::error_code ec;
   fs::create_directories(out / "runs", ec);
@@ -407,14 +433,18 @@ CompareResult runComparison(const CompareOptions& options) {
   std::vector<PlannedRun> plan;
   for (size_t d = 0; d < options.datasets.size(); ++d) {
     for (size_t c = 0; c < options.configs.size(); ++c) {
-      PlannedRun run;
-      run.dataset_dir = options.datasets[d];
-      run.row.dataset = dataset_names[d];
-      run.row.config = config_names[c];
-      run.row.run_dir = (out / "runs" / (run.row.dataset + "__" + run.row.config)).string();
-      run.argv = runArguments(options.executable, run.dataset_dir, options.configs[c],
-                              run.row.run_dir, options.overrides);
-      plan.push_back(std::move(run));
+      for (const SweepPoint& point : points) {
+        PlannedRun run;
+        run.dataset_dir = options.datasets[d];
+        run.row.dataset = dataset_names[d];
+        run.row.config = config_names[c] + (point.name.empty() ? "" : "@" + point.name);
+        run.row.run_dir = (out / "runs" / (run.row.dataset + "__" + run.row.config)).string();
+        std::vector<std::string> overrides = options.overrides;
+        overrides.insert(overrides.end(), point.overrides.begin(), point.overrides.end());
+        run.argv = runArguments(options.executable, run.dataset_dir, options.configs[c],
+                                run.row.run_dir, overrides);
+        plan.push_back(std::move(run));
+      }
     }
   }
 

@@ -2,6 +2,7 @@
 // relative change of each config against the first (paper IV.A: "reduces the RMSE by 38.4 %").
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,12 @@ struct CompareOptions {
   std::vector<std::string> datasets;
   std::vector<std::string> configs;
   std::vector<std::string> overrides;  // --set key=value, passed to every run
+  std::vector<std::string> sweeps;     // --sweep KEY=V1,V2,... (eval/sweep.h)
+  // Loads config_file with overrides as `hvio run` would and throws InputError if that run would
+  // refuse it. Called for every config (with --set) and every swept value before the first run;
+  // unset, the runs find bad configs themselves. (The estimator's params are not eval's to load.)
+  std::function<void(const std::string& config_file, const std::vector<std::string>& overrides)>
+      check_config;
   std::string out_dir;
   std::string executable = "/proc/self/exe";  // the hvio binary that provides `run`
   int jobs = 1;      // runs at once, each its own child process (with its evaluation); at least 1

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "eval/fixture.h"
 #include "eval/process.h"
@@ -56,6 +58,28 @@ TEST(Cli, CompareWithAFailingRunExitsOneAndWritesTheTable) {
   EXPECT_EQ(hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/a.yaml", "--out",
                   dir + "/cmp", "--jobs", "0"}),
             2);
+}
+
+// Sweeps are checked as `hvio run` checks its config, before any run: exit 2 for an unknown
+// key, a value of the wrong type or no value.
+TEST(Cli, CompareRefusesABadSweepBeforeAnyRun) {
+  const std::string dir = testDir();
+  std::ofstream(dir + "/a.yaml") << "estimator: {}\n";
+  const auto compare = [&](const std::string& sweep) {
+    return hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/a.yaml", "--out",
+                 dir + "/cmp", "--no-plots", "--sweep", sweep});
+  };
+  EXPECT_EQ(compare("estimator.init.no_such_key=1,2"), 2);
+  EXPECT_EQ(compare("estimator.init.start_height_m=0.5,high"), 2);
+  EXPECT_EQ(compare("estimator.init.start_height_m="), 2);
+  EXPECT_FALSE(fs::exists(dir + "/cmp"));
+  // A good sweep runs (and fails here: the fixture has no images) under the swept names.
+  EXPECT_EQ(compare("estimator.init.start_height_m=0.5,2"), 1);
+  std::stringstream csv;
+  csv << std::ifstream(dir + "/cmp/compare.csv").rdbuf();
+  EXPECT_NE(csv.str().find("\ndataset,a@estimator.init.start_height_m=2,failed,"),
+            std::string::npos)
+      << csv.str();
 }
 
 }  // namespace

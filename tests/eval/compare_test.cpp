@@ -349,6 +349,81 @@ TEST(Compare, JobsRunAtTheSameTime) {
   EXPECT_EQ(r.failed, 0u) << (r.rows.empty() ? "" : r.rows[0].failure);
 }
 
+// Each swept value is a config of its own: named in the rows, its own run folder, passed as one
+// more --set after the comparison's.
+TEST(Compare, ASweepRunsEveryConfigPerValue) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.configs = {dir + "/good.yaml"};
+  o.sweeps = {"estimator.init.start_height_m=0.5,2", "estimator.pixel_deviation.fixed_px=1"};
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  std::vector<std::vector<std::string>> checked;
+  o.check_config = [&](const std::string&, const std::vector<std::string>& overrides) {
+    checked.push_back(overrides);
+  };
+  const CompareResult r = runComparison(o);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.failed, 0u);
+  const std::string a =
+      "good@estimator.init.start_height_m=0.5,estimator.pixel_deviation.fixed_px=1";
+  EXPECT_EQ(r.rows[0].config, a);
+  EXPECT_EQ(r.rows[1].config,
+            "good@estimator.init.start_height_m=2,estimator.pixel_deviation.fixed_px=1");
+  EXPECT_EQ(r.rows[0].run_dir, dir + "/out/runs/dataset__" + a);
+  const std::string calls = readAll(dir + "/calls.txt");
+  EXPECT_NE(calls.find("--set estimator.pixel_deviation.mode=fixed --set "
+                       "estimator.init.start_height_m=0.5 --set "
+                       "estimator.pixel_deviation.fixed_px=1\n"),
+            std::string::npos)
+      << calls;
+  // The config with --set, then once per swept value.
+  ASSERT_EQ(checked.size(), 4u);
+  EXPECT_EQ(checked[0], o.overrides);
+  EXPECT_EQ(checked[2].back(), "estimator.init.start_height_m=2");
+  const std::string md = readAll(r.compare_md);
+  EXPECT_NE(md.find("| dataset | " + a + " | ok |"), std::string::npos) << md;
+}
+
+// A config or swept value the run would refuse stops the comparison before anything is run or
+// written; a bad sweep value is named as --sweep with its key.
+TEST(Compare, ABadSweepValueStopsBeforeAnyRun) {
+  const std::string dir = testDir();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.sweeps = {"estimator.init.start_height_m=0.5,high"};
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  o.check_config = [](const std::string& config, const std::vector<std::string>& overrides) {
+    for (const std::string& s : overrides) {
+      if (s.find("=high") != std::string::npos) throw InputError("--set " + s, 0, "x", "number");
+      if (s.find("=broken") != std::string::npos) throw InputError(config, 3, "y", "unknown key");
+    }
+  };
+  try {
+    runComparison(o);
+    ADD_FAILURE() << "bad sweep value accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "--sweep");
+    EXPECT_EQ(e.field(), "estimator.init.start_height_m");
+    EXPECT_NE(std::string(e.what()).find("value 'high' with " + dir + "/good.yaml"),
+              std::string::npos)
+        << e.what();
+  }
+  o.sweeps = {"estimator.init.start_height_m="};
+  EXPECT_THROW(runComparison(o), InputError);
+  // A bad --set is the config's error, not the sweep's.
+  o.sweeps = {"estimator.init.start_height_m=1"};
+  o.overrides = {"estimator.init.method=broken"};
+  try {
+    runComparison(o);
+    ADD_FAILURE() << "bad config accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir + "/good.yaml");
+  }
+  EXPECT_FALSE(fs::exists(dir + "/calls.txt"));
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
 TEST(Compare, BadOptionsAreInputErrors) {
   const std::string dir = testDir();
   test::writeFixture(dir + "/fx");
