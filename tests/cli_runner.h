@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "test_utils.h"
 
@@ -32,6 +33,17 @@ inline CliResult runCommand(const std::string& command_line) {
 
 inline CliResult runHvio(const std::string& args) {
   return runCommand(std::string(HVIO_EXE) + " " + args);
+}
+
+// The same with one argument per element, each passed as it is (single-quoted for the shell).
+inline CliResult runHvio(const std::vector<std::string>& args) {
+  std::string line;
+  for (const std::string& a : args) {
+    std::string quoted = "'";
+    for (const char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += (line.empty() ? "" : " ") + quoted + "'";
+  }
+  return runHvio(line);
 }
 
 }  // namespace hvio::test

@@ -1,6 +1,6 @@
 # Tests of hvio::estimator.
 hvio_add_test(test_run SOURCES test_run.cpp DEPENDS hvio::estimator)
-target_compile_definitions(test_run PRIVATE HVIO_BINARY="$<TARGET_FILE:hvio>"
+target_compile_definitions(test_run PRIVATE HVIO_EXE="$<TARGET_FILE:hvio>"
   HVIO_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_run hvio)
 hvio_add_test(test_imu_only_phase SOURCES test_imu_only_phase.cpp DEPENDS hvio::estimator)

@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "cli_runner.h"
 #include "estimator/run.h"
 #include "estimator/tiny_dataset.h"
 #include "io/asl_files.h"
@@ -200,11 +201,7 @@ TEST_F(RunTest, ADatasetWithoutImuIsBadInput) {
 }
 
 // The command line maps InputError to exit code 2 and success to 0.
-int runCli(const std::string& args) {
-  const std::string cmd = std::string(HVIO_BINARY) + " -q run " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int runCli(const std::string& args) { return test::runHvio("-q run " + args).exit_code; }
 
 // Damaged datasets through the whole pipeline (tests/mutate.h): a run either completes with
 // its outputs or throws an InputError and writes nothing.

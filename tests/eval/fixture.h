@@ -88,22 +88,6 @@ inline std::vector<NavState> estimateStates() {
   return states;
 }
 
-// An empty folder under the temp dir named after the running test and this process (tests run
-// in parallel, possibly from several checkouts at once).
-inline std::string testDirName(const std::string& prefix) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return (std::filesystem::temp_directory_path() /
-          (prefix + info->test_suite_name() + "_" + info->name() + "_" + std::to_string(getpid())))
-      .string();
-}
-
-inline std::string freshTestDir(const std::string& prefix) {
-  const std::string dir = testDirName(prefix);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
 struct FixtureOptions {
   bool rtk = true;
   bool groundtruth = true;

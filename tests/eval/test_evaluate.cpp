@@ -27,13 +27,10 @@ using test::FixtureOptions;
 // (+-0.05 mm; latitude and longitude to 1e-10 deg, ~1e-5 m). 5e-4 m bounds their sum.
 constexpr double kInterpTolM = 5e-4;
 
-std::string testDir() { return test::freshTestDir("hvio_eval_"); }
-
-// A fresh test folder holding the fixture dataset and run.
-std::string fixtureDir(const FixtureOptions& options = {}) {
-  std::string dir = testDir();
-  test::writeFixture(dir, options);
-  return dir;
+// tmp holding the fixture dataset and run.
+std::string fixtureDir(const hvio::test::TempDir& tmp, const FixtureOptions& options = {}) {
+  test::writeFixture(tmp.path(), options);
+  return tmp.path();
 }
 
 EvalOptions datasetOptions(const std::string& dir) {
@@ -64,7 +61,8 @@ Expected expectedDrift(double t_start_s) {
 }
 
 TEST(Evaluate, KnownDriftAfterTheInitWindowWithLeverArmAndPosYaw) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   const Metrics& m = r.metrics;
 
@@ -146,9 +144,9 @@ Vec3 climbPosition(double t, double climb_m) {
 }
 
 // RTK at 10 Hz with the simulator's Gaussian noise (1, 1, 2 cm, in the std columns), no lever
-// arm, an exact estimate at 20 Hz without run.json and, if asked, ground truth at 200 Hz.
-std::string noisyClimbDir(double climb_m, bool groundtruth) {
-  const std::string dir = testDir();
+// arm, an exact estimate at 20 Hz without run.json and, if asked, ground truth at 200 Hz, in tmp.
+std::string noisyClimbDir(const hvio::test::TempDir& tmp, double climb_m, bool groundtruth) {
+  const std::string dir = tmp.path();
   const std::string mav0 = dir + "/dataset/mav0";
   fs::create_directories(mav0 + "/rtk0");
   fs::create_directories(dir + "/run");
@@ -187,9 +185,10 @@ std::string noisyClimbDir(double climb_m, bool groundtruth) {
 }
 
 TEST(EvaluateDistance, NoisyRtkAtRestIsNoDistanceNoDriftPercentNoRpe) {
+  const hvio::test::TempDir tmp;
   // The raw polyline through 200 noisy fixes is ~200 * 3.5 cm = 7 m (the mean distance between
   // two fixes with 1, 1, 2 cm noise); the noise-suppressed track keeps it one group.
-  const EvalResult r = evaluateRun(datasetOptions(noisyClimbDir(0.0, false)));
+  const EvalResult r = evaluateRun(datasetOptions(noisyClimbDir(tmp, 0.0, false)));
   const LongTermMetrics& lt = r.metrics.long_term;
   EXPECT_EQ(lt.distance_source, "rtk_noise_suppressed");
   EXPECT_LT(lt.distance_m, 0.01);
@@ -201,19 +200,21 @@ TEST(EvaluateDistance, NoisyRtkAtRestIsNoDistanceNoDriftPercentNoRpe) {
 }
 
 TEST(EvaluateDistance, NoisyRtkOnAStraightClimbMeasuresTheClimb) {
+  const hvio::test::TempDir tmp;
   // At rest at both ends, the first and last group means are the end points to
   // |sigma| / sqrt(30 rows) ~ 5 mm; between them the means lie on the line up to their own
   // noise, which lengthens each ~15 cm group by ~(1.5 cm)^2 / (2 * 15 cm) ~ 1 mm (< 1 %). 2 %
   // bounds both; the raw RTK polyline is ~+100 % (see above).
-  const EvalResult r = evaluateRun(datasetOptions(noisyClimbDir(5.8, false)));
+  const EvalResult r = evaluateRun(datasetOptions(noisyClimbDir(tmp, 5.8, false)));
   EXPECT_EQ(r.metrics.long_term.distance_source, "rtk_noise_suppressed");
   EXPECT_NEAR(r.metrics.long_term.distance_m, 5.8, 0.02 * 5.8);
 }
 
 TEST(EvaluateDistance, GroundTruthPathIsUsedWhenPresent) {
+  const hvio::test::TempDir tmp;
   // The ground truth holds every estimate time and climbs monotonically by 5.8 m: its path is
   // 5.8 m to the 9 decimals of the csv; the RPE segments are 10..50 % of it.
-  const EvalResult r = evaluateRun(datasetOptions(noisyClimbDir(5.8, true)));
+  const EvalResult r = evaluateRun(datasetOptions(noisyClimbDir(tmp, 5.8, true)));
   const LongTermMetrics& lt = r.metrics.long_term;
   EXPECT_EQ(lt.distance_source, "groundtruth");
   EXPECT_NEAR(lt.distance_m, 5.8, 1e-6);
@@ -223,7 +224,8 @@ TEST(EvaluateDistance, GroundTruthPathIsUsedWhenPresent) {
 }
 
 TEST(Evaluate, NedReexpressesTheSameErrors) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   EvalOptions o = datasetOptions(dir);
   const Metrics enu = evaluateRun(o).metrics;
   o.frame = EvalFrame::kNed;
@@ -241,9 +243,10 @@ TEST(Evaluate, NedReexpressesTheSameErrors) {
 }
 
 TEST(Evaluate, WithoutGroundTruthVelocityAndAttitudeAreNullNotZero) {
+  const hvio::test::TempDir tmp;
   FixtureOptions f;
   f.groundtruth = false;
-  const std::string dir = fixtureDir(f);
+  const std::string dir = fixtureDir(tmp, f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   ASSERT_TRUE(r.metrics.init_window);
   EXPECT_FALSE(r.metrics.init_window->velocity_mps);
@@ -257,9 +260,10 @@ TEST(Evaluate, WithoutGroundTruthVelocityAndAttitudeAreNullNotZero) {
 }
 
 TEST(Evaluate, GroundTruthAloneIsTheReferenceLikeEuroc) {
+  const hvio::test::TempDir tmp;
   FixtureOptions f;
   f.rtk = false;
-  const std::string dir = fixtureDir(f);
+  const std::string dir = fixtureDir(tmp, f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   const Expected e = expectedDrift(test::kWindowStartS);
   // Ground truth holds every estimate time: no interpolation error at all.
@@ -269,10 +273,11 @@ TEST(Evaluate, GroundTruthAloneIsTheReferenceLikeEuroc) {
 }
 
 TEST(Evaluate, NotFixedRtkRowsAreSkippedCountedAndMakeAGap) {
+  const hvio::test::TempDir tmp;
   FixtureOptions f;
   f.float_from_s = 12.0;  // fixes 12.0 .. 13.0 s are float: 11.9 -> 13.1 is a 1.2 s gap
   f.float_to_s = 13.05;
-  const std::string dir = fixtureDir(f);
+  const std::string dir = fixtureDir(tmp, f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   const YAML::Node j = readMetrics(r);
   EXPECT_EQ(j["reference"]["rtk_rows"].as<int>(), 301);
@@ -290,9 +295,10 @@ TEST(Evaluate, NotFixedRtkRowsAreSkippedCountedAndMakeAGap) {
 }
 
 TEST(Evaluate, WithoutRunJsonPosYawUsesTheFirstSecondsAndSaysSo) {
+  const hvio::test::TempDir tmp;
   FixtureOptions f;
   f.run_json = false;
-  const std::string dir = fixtureDir(f);
+  const std::string dir = fixtureDir(tmp, f);
   const EvalResult r = evaluateRun(datasetOptions(dir));
   EXPECT_FALSE(r.metrics.init_window);
   EXPECT_FALSE(r.metrics.initialized);
@@ -306,9 +312,10 @@ TEST(Evaluate, WithoutRunJsonPosYawUsesTheFirstSecondsAndSaysSo) {
 }
 
 TEST(Evaluate, InitWindowOptionOverridesAndIsSecondsFromTheStart) {
+  const hvio::test::TempDir tmp;
   FixtureOptions f;
   f.run_json = false;
-  const std::string dir = fixtureDir(f);
+  const std::string dir = fixtureDir(tmp, f);
   EvalOptions o = datasetOptions(dir);
   o.init_window = parseTimeWindow("4.5:6.5", "--init-window");  // = run.json's window
   const Metrics m = evaluateRun(o).metrics;
@@ -320,7 +327,8 @@ TEST(Evaluate, InitWindowOptionOverridesAndIsSecondsFromTheStart) {
 }
 
 TEST(Evaluate, PosYawFromPositionsAlone) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   EvalOptions o = datasetOptions(dir);
   o.params.posyaw_min_spread_m = 0.0;  // always fit the yaw on positions
   const EvalResult r = evaluateRun(o);
@@ -331,12 +339,13 @@ TEST(Evaluate, PosYawFromPositionsAlone) {
 }
 
 TEST(Evaluate, HeadingErrorIsANedYawErrorOfOppositeSign) {
+  const hvio::test::TempDir tmp;
   // The estimate turned 2 deg anticlockwise (about ENU up) is 2 deg less NED yaw (clockwise
   // about down), with roll and pitch untouched: R_n_b' = Rz_ned(-2 deg) R_n_b. The estimate is
   // written in the simulator's ENU, which has E's axes (tangent planes 0.2 m apart differ by
   // ~3e-8 rad), so align none keeps the rotation exact; the translation between them only moves
   // positions.
-  const std::string dir = fixtureDir();
+  const std::string dir = fixtureDir(tmp);
   const double delta = 2.0 * M_PI / 180.0;
   std::vector<NavState> states = test::estimateStates();
   for (NavState& s : states) {
@@ -391,7 +400,8 @@ void writeSquarePair(const std::string& dir, double eps) {
 }
 
 TEST(Evaluate, Se3AndSim3ApeMatchAHandComputationOnPlainFiles) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   writeSquarePair(dir, 0.05);
   EvalOptions o;
   o.reference_file = dir + "/ref.tum";
@@ -445,10 +455,11 @@ std::string fileContents(const std::string& path) {
 }
 
 TEST(EvaluateOutput, ThePreviousEvalFolderIsReplacedAsAWholeNeverMixed) {
+  const hvio::test::TempDir tmp;
   // A NED evaluation, then an ENU one into the same folder. The files used to be renamed into
   // the old folder one by one: a table.md that cannot be replaced (here a non-empty folder of
   // that name) stopped the second evaluation after errors.csv, beside the old metrics.json.
-  const std::string dir = fixtureDir();
+  const std::string dir = fixtureDir(tmp);
   EvalOptions o = datasetOptions(dir);
   o.frame = EvalFrame::kNed;
   const EvalResult first = evaluateRun(o);
@@ -466,7 +477,8 @@ TEST(EvaluateOutput, ThePreviousEvalFolderIsReplacedAsAWholeNeverMixed) {
 }
 
 TEST(EvaluateOutput, AFailingEvaluationLeavesThePreviousEvalFolderUntouched) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   const EvalResult first = evaluateRun(datasetOptions(dir));
   const std::string metrics = fileContents(first.metrics_json);
   const std::string errors = fileContents(first.errors_csv);
@@ -480,7 +492,8 @@ TEST(EvaluateOutput, AFailingEvaluationLeavesThePreviousEvalFolderUntouched) {
 }
 
 TEST(EvaluateOutput, OnlyAnEarlierEvalFolderIsReplaced) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   EvalOptions o = datasetOptions(dir);
   o.out_dir = dir + "/out";
   evaluateRun(o);
@@ -499,14 +512,16 @@ TEST(EvaluateOutput, OnlyAnEarlierEvalFolderIsReplaced) {
 }
 
 TEST(EvaluateBadInput, EmptyRun) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   std::ofstream(dir + "/run/trajectory.csv") << "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n";
   expectInputError(datasetOptions(dir), "trajectory.csv", "");
   EXPECT_FALSE(fs::exists(dir + "/run/eval/metrics.json"));
 }
 
 TEST(EvaluateBadInput, NoTimeOverlap) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   std::vector<NavState> late = test::estimateStates();
   for (NavState& s : late) s.t_ns += secondsToNs(1000.0);
   writeStateCsv(dir + "/run/trajectory.csv", late);
@@ -514,7 +529,8 @@ TEST(EvaluateBadInput, NoTimeOverlap) {
 }
 
 TEST(EvaluateBadInput, NonFiniteRow) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   std::ofstream(dir + "/run/trajectory.csv", std::ios::app)
       << "2000000000000000,1,inf,0,1,0,0,0,0,0,0,0,0,0,0,0,0\n";
   try {
@@ -527,7 +543,8 @@ TEST(EvaluateBadInput, NonFiniteRow) {
 }
 
 TEST(EvaluateBadInput, MissingFilesAndFolders) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   EvalOptions o = datasetOptions(dir);
   o.run_dir = dir + "/no_such_run";
   expectInputError(o, "no_such_run", "--run");
@@ -554,7 +571,8 @@ TEST(EvaluateBadInput, MissingFilesAndFolders) {
 // Damaged inputs of hvio eval (tests/mutate.h): each evaluates or is rejected with an
 // InputError naming a file.
 TEST(EvaluateBadInput, DamagedInputsEvaluateOrAreRejected) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   uint64_t seed = 20;
   for (const char* file : {"/run/run.json", "/run/trajectory.csv", "/dataset/mav0/rtk0/data.csv"}) {
     const hvio::test::MutationOutcome outcome = hvio::test::mutateAndConsume(
@@ -564,7 +582,8 @@ TEST(EvaluateBadInput, DamagedInputsEvaluateOrAreRejected) {
 }
 
 TEST(EvaluateBadInput, BadRunJson) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   const std::string run_json = dir + "/run/run.json";
   std::ofstream(run_json) << "{\"init\": {\"success\": \"maybe\"}}\n";
   expectInputError(datasetOptions(dir), "run.json", "init.success");
@@ -585,7 +604,8 @@ TEST(EvaluateBadInput, BadRunJson) {
 }
 
 TEST(EvaluateBadInput, UnwritableOutputFolder) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   std::ofstream(dir + "/a_file") << "x";
   EvalOptions o = datasetOptions(dir);
   o.out_dir = dir + "/a_file/eval";
@@ -593,7 +613,8 @@ TEST(EvaluateBadInput, UnwritableOutputFolder) {
 }
 
 TEST(EvaluateBadInput, TooFewPosesForUmeyama) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   fs::create_directories(dir);
   std::ofstream(dir + "/ref.tum") << "1.0 0 0 0 0 0 0 1\n2.0 1 0 0 0 0 0 1\n";
   std::ofstream(dir + "/est.tum") << "1.0 0 0 0 0 0 0 1\n2.0 1 0 0 0 0 0 1\n";
@@ -608,7 +629,8 @@ TEST(EvaluateBadInput, TooFewPosesForUmeyama) {
 }
 
 TEST(EvaluateBadInput, GroundTruthAndRtkWithoutCommonTime) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   std::vector<NavState> gt = test::truthStates(200.0);
   for (NavState& s : gt) s.t_ns += secondsToNs(100.0);
   writeStateCsv(dir + "/dataset/mav0/state_groundtruth_estimate0/data.csv", gt);
@@ -616,6 +638,7 @@ TEST(EvaluateBadInput, GroundTruthAndRtkWithoutCommonTime) {
 }
 
 TEST(EvaluateBadInput, BadInitWindow) {
+  const hvio::test::TempDir tmp;
   for (const std::string text : {"5:3", "a:b", "5", "-1:2", "1:2x", ":", "1:1", "nan:3"}) {
     try {
       parseTimeWindow(text, "--init-window");
@@ -629,14 +652,15 @@ TEST(EvaluateBadInput, BadInitWindow) {
   EXPECT_EQ(w.t_start_s, 0.0);
   EXPECT_EQ(w.t_end_s, 2.5);
   // A window after the data leaves nothing to evaluate.
-  const std::string dir = fixtureDir();
+  const std::string dir = fixtureDir(tmp);
   EvalOptions o = datasetOptions(dir);
   o.init_window = parseTimeWindow("100:200", "--init-window");
   expectInputError(o, "--init-window", "");
 }
 
 TEST(EvaluatePlots, MissingPythonIsAWarningAndEverythingElseIsWritten) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   EvalOptions o = datasetOptions(dir);
   o.plots = true;
   o.plot.python = "/no/such/python3";
@@ -648,7 +672,8 @@ TEST(EvaluatePlots, MissingPythonIsAWarningAndEverythingElseIsWritten) {
 }
 
 TEST(EvaluatePlots, PythonWithoutMatplotlibIsAWarning) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   fs::create_directories(dir + "/bin");
   // An interpreter that fails every import, like the pyenv python3 first on PATH here.
   std::ofstream(dir + "/bin/python3") << "#!/bin/sh\nexit 1\n";
@@ -662,7 +687,8 @@ TEST(EvaluatePlots, PythonWithoutMatplotlibIsAWarning) {
 }
 
 TEST(EvaluatePlots, MissingOrFailingScriptIsAWarning) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   EvalOptions o = datasetOptions(dir);
   o.plots = true;
   o.plot.script = dir + "/no_such_plot.py";
@@ -676,7 +702,8 @@ TEST(EvaluatePlots, MissingOrFailingScriptIsAWarning) {
 }
 
 TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   EvalOptions o = datasetOptions(dir);
   o.plots = true;
   o.plot.script = HVIO_PLOT_SCRIPT;  // beside build/hvio; this test runs from build/tests/eval
@@ -692,7 +719,8 @@ TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
 // The script beside the executable (the build tree), else in ../share/hvio (an install), else the
 // one beside for the warning; the build puts it beside hvio.
 TEST(EvaluatePlots, TheScriptIsFoundBesideTheExecutableOrInstalled) {
-  const std::string dir = fixtureDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   fs::create_directories(dir + "/bin");
   fs::create_directories(dir + "/share/hvio");
   EXPECT_EQ(findPlotScript(dir + "/bin/hvio"), dir + "/bin/plot.py");
@@ -700,7 +728,7 @@ TEST(EvaluatePlots, TheScriptIsFoundBesideTheExecutableOrInstalled) {
   EXPECT_EQ(findPlotScript(dir + "/bin/hvio"), dir + "/share/hvio/plot.py");
   std::ofstream(dir + "/bin/plot.py") << "\n";
   EXPECT_EQ(findPlotScript(dir + "/bin/hvio"), dir + "/bin/plot.py");
-  EXPECT_EQ(findPlotScript(HVIO_EXECUTABLE), HVIO_PLOT_SCRIPT);
+  EXPECT_EQ(findPlotScript(HVIO_EXE), HVIO_PLOT_SCRIPT);
   EXPECT_TRUE(fs::exists(HVIO_PLOT_SCRIPT));
 }
 

@@ -7,15 +7,15 @@
 
 #include "core/error.h"
 #include "eval/fixture.h"
+#include "test_utils.h"
 
 namespace hvio::eval {
 namespace {
 namespace fs = std::filesystem;
 
-std::string writeFile(const std::string& name, const std::string& text) {
-  const std::string dir = test::testDirName("hvio_traj_");
-  fs::create_directories(dir);
-  std::string path = dir + "/" + name;
+std::string writeFile(const hvio::test::TempDir& tmp, const std::string& name,
+                      const std::string& text) {
+  std::string path = tmp / name;
   std::ofstream(path) << text;
   return path;
 }
@@ -32,7 +32,8 @@ void expectInputError(const std::string& path, int line, const std::string& fiel
 }
 
 TEST(TrajectoryFile, TumInSecondsKeepsEveryNanosecond) {
-  const std::string path = writeFile("tum_s.txt",
+  const hvio::test::TempDir tmp;
+  const std::string path = writeFile(tmp, "tum_s.txt",
                                      "# timestamp tx ty tz qx qy qz qw\n"
                                      "1403636579.763555584 1 2 3 0 0 0 1\n"
                                      "1403636579.813555584 1.5 2 3 0 0 0.7071067811865476 "
@@ -50,7 +51,8 @@ TEST(TrajectoryFile, TumInSecondsKeepsEveryNanosecond) {
 }
 
 TEST(TrajectoryFile, TumInNanosecondsIsDetected) {
-  const TrajectoryFile f = readTrajectoryFile(writeFile("tum_ns.txt",
+  const hvio::test::TempDir tmp;
+  const TrajectoryFile f = readTrajectoryFile(writeFile(tmp, "tum_ns.txt",
                                                         "1000000000000 0 0 0 0 0 0 1\n"
                                                         "1000050000000 0 0 0 0 0 0 1\n"
                                                         "1000100000000 0 0 0 0 0 0 1\n"));
@@ -59,8 +61,9 @@ TEST(TrajectoryFile, TumInNanosecondsIsDetected) {
 }
 
 TEST(TrajectoryFile, AslCsvInNanosecondsWithVelocity) {
+  const hvio::test::TempDir tmp;
   const TrajectoryFile f =
-      readTrajectoryFile(writeFile("asl_ns.csv",
+      readTrajectoryFile(writeFile(tmp, "asl_ns.csv",
                                    "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z,v_x,v_y,v_z\n"
                                    "1000000000000000, 1, 2, 3, 1, 0, 0, 0, 0.1, 0.2, 0.3\n"
                                    "1000000005000000, 1, 2, 3, 0, 1, 0, 0, 0.1, 0.2, 0.3\n"));
@@ -72,7 +75,8 @@ TEST(TrajectoryFile, AslCsvInNanosecondsWithVelocity) {
 }
 
 TEST(TrajectoryFile, AslCsvInSecondsIsDetected) {
-  const TrajectoryFile f = readTrajectoryFile(writeFile("asl_s.csv",
+  const hvio::test::TempDir tmp;
+  const TrajectoryFile f = readTrajectoryFile(writeFile(tmp, "asl_s.csv",
                                                         "12.00,0,0,0,1,0,0,0\n"
                                                         "12.05,0,0,0,1,0,0,0\n"
                                                         "12.10,0,0,0,1,0,0,0\n"));
@@ -81,28 +85,36 @@ TEST(TrajectoryFile, AslCsvInSecondsIsDetected) {
 }
 
 TEST(TrajectoryFile, NonFiniteRowNamesLineAndColumn) {
-  expectInputError(writeFile("nan.txt", "1.0 0 0 0 0 0 0 1\n2.0 0 nan 0 0 0 0 1\n"), 2, "column 3");
+  const hvio::test::TempDir tmp;
+  expectInputError(writeFile(tmp, "nan.txt", "1.0 0 0 0 0 0 0 1\n2.0 0 nan 0 0 0 0 1\n"), 2,
+                   "column 3");
 }
 
 TEST(TrajectoryFile, EmptyAndHeaderOnlyFilesAreErrors) {
-  expectInputError(writeFile("empty.txt", ""), 0, "");
-  expectInputError(writeFile("header.csv", "#timestamp [ns],p_x\n\n"), 0, "");
+  const hvio::test::TempDir tmp;
+  expectInputError(writeFile(tmp, "empty.txt", ""), 0, "");
+  expectInputError(writeFile(tmp, "header.csv", "#timestamp [ns],p_x\n\n"), 0, "");
 }
 
 TEST(TrajectoryFile, MissingFileIsAnError) {
-  expectInputError(test::testDirName("hvio_traj_") + "/does_not_exist.txt", 0, "");
+  const hvio::test::TempDir tmp;
+  expectInputError(tmp / "does_not_exist.txt", 0, "");
 }
 
 TEST(TrajectoryFile, TimeMustNotDecrease) {
-  expectInputError(writeFile("back.txt", "2.0 0 0 0 0 0 0 1\n1.0 0 0 0 0 0 0 1\n"), 2, "timestamp");
-  expectInputError(writeFile("back.csv", "10,0,0,0,1,0,0,0\n10,0,0,0,1,0,0,0\n5,0,0,0,1,0,0,0\n"),
-                   3, "timestamp");
+  const hvio::test::TempDir tmp;
+  expectInputError(writeFile(tmp, "back.txt", "2.0 0 0 0 0 0 0 1\n1.0 0 0 0 0 0 0 1\n"), 2,
+                   "timestamp");
+  expectInputError(
+      writeFile(tmp, "back.csv", "10,0,0,0,1,0,0,0\n10,0,0,0,1,0,0,0\n5,0,0,0,1,0,0,0\n"), 3,
+      "timestamp");
 }
 
 // TUM RGB-D writes 0.1 ms: rows repeat a time. The first row at a time is kept, and the repeats do
 // not count as steps of the time unit (a median step of 0 would read nanoseconds as seconds).
 TEST(TrajectoryFile, RepeatedTimesKeepTheFirstRow) {
-  const TrajectoryFile tum = readTrajectoryFile(writeFile("repeat.txt",
+  const hvio::test::TempDir tmp;
+  const TrajectoryFile tum = readTrajectoryFile(writeFile(tmp, "repeat.txt",
                                                           "1.0000 1 0 0 0 0 0 1\n"
                                                           "1.0000 2 0 0 0 0 0 1\n"
                                                           "1.0500 3 0 0 0 0 0 1\n"
@@ -113,7 +125,7 @@ TEST(TrajectoryFile, RepeatedTimesKeepTheFirstRow) {
   EXPECT_EQ(tum.trajectory.t_ns[1], 1'050'000'000);
   EXPECT_EQ(tum.trajectory.p_w_b[0].x(), 1.0);
   EXPECT_EQ(tum.trajectory.p_w_b[1].x(), 3.0);
-  const TrajectoryFile ns = readTrajectoryFile(writeFile("repeat_ns.csv",
+  const TrajectoryFile ns = readTrajectoryFile(writeFile(tmp, "repeat_ns.csv",
                                                          "1000000000000,1,0,0,1,0,0,0\n"
                                                          "1000000000000,2,0,0,1,0,0,0\n"
                                                          "1000000000000,3,0,0,1,0,0,0\n"
@@ -121,7 +133,7 @@ TEST(TrajectoryFile, RepeatedTimesKeepTheFirstRow) {
   EXPECT_EQ(ns.time_unit, TimeUnit::kNanoseconds);
   ASSERT_EQ(ns.trajectory.size(), 2u);
   EXPECT_EQ(ns.trajectory.p_w_b[0].x(), 1.0);
-  const TrajectoryFile one = readTrajectoryFile(writeFile("one_time.txt",
+  const TrajectoryFile one = readTrajectoryFile(writeFile(tmp, "one_time.txt",
                                                           "5.0 1 0 0 0 0 0 1\n"
                                                           "5.0 2 0 0 0 0 0 1\n"));
   EXPECT_EQ(one.time_unit, TimeUnit::kSeconds);
@@ -129,10 +141,11 @@ TEST(TrajectoryFile, RepeatedTimesKeepTheFirstRow) {
 }
 
 TEST(TrajectoryFile, BadQuaternionAndColumnCounts) {
-  expectInputError(writeFile("quat.txt", "1.0 0 0 0 0 0 0 3\n"), 1, "qx");
-  expectInputError(writeFile("tum7.txt", "1.0 0 0 0 0 0 1\n"), 1, "");
-  expectInputError(writeFile("asl9.csv", "1,0,0,0,1,0,0,0,5\n"), 1, "");
-  expectInputError(writeFile("ragged.csv", "1,0,0,0,1,0,0,0\n2,0,0,0,1,0,0,0,1,1,1\n"), 2, "");
+  const hvio::test::TempDir tmp;
+  expectInputError(writeFile(tmp, "quat.txt", "1.0 0 0 0 0 0 0 3\n"), 1, "qx");
+  expectInputError(writeFile(tmp, "tum7.txt", "1.0 0 0 0 0 0 1\n"), 1, "");
+  expectInputError(writeFile(tmp, "asl9.csv", "1,0,0,0,1,0,0,0,5\n"), 1, "");
+  expectInputError(writeFile(tmp, "ragged.csv", "1,0,0,0,1,0,0,0\n2,0,0,0,1,0,0,0,1,1,1\n"), 2, "");
 }
 
 TEST(ParseSeconds, ExactDecimalsRoundingAndErrors) {

@@ -6,26 +6,25 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_runner.h"
 #include "eval/fixture.h"
-#include "eval/process.h"
+#include "test_utils.h"
 
 namespace hvio::eval {
 namespace {
 namespace fs = std::filesystem;
 
-std::string testDir() {
-  std::string dir = test::freshTestDir("hvio_cli_");
-  test::writeFixture(dir);
-  return dir;
+// tmp holding the fixture dataset and run.
+std::string fixtureDir(const hvio::test::TempDir& tmp) {
+  test::writeFixture(tmp.path());
+  return tmp.path();
 }
 
-int hvio(std::vector<std::string> args) {
-  args.insert(args.begin(), HVIO_EXECUTABLE);
-  return runProcess(args);
-}
+int hvio(const std::vector<std::string>& args) { return hvio::test::runHvio(args).exit_code; }
 
 TEST(Cli, EvalSucceedsAndWritesItsFiles) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   EXPECT_EQ(hvio({"eval", "--dataset", dir + "/dataset", "--run", dir + "/run", "--no-plots",
                   "--frame", "ned", "--out", dir + "/out"}),
             0);
@@ -34,7 +33,8 @@ TEST(Cli, EvalSucceedsAndWritesItsFiles) {
 }
 
 TEST(Cli, EvalBadInputExitsTwo) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   EXPECT_EQ(hvio({"eval", "--reference", dir + "/nope.tum", "--estimate", dir + "/run/x.tum"}), 2);
   EXPECT_EQ(hvio({"eval", "--dataset", dir + "/dataset", "--run", dir + "/run", "--no-plots",
                   "--init-window", "5:3"}),
@@ -45,8 +45,9 @@ TEST(Cli, EvalBadInputExitsTwo) {
 }
 
 TEST(Cli, CompareWithAFailingRunExitsOneAndWritesTheTable) {
+  const hvio::test::TempDir tmp;
   // On a dataset without images `hvio run` fails whatever its state of completion.
-  const std::string dir = testDir();
+  const std::string dir = fixtureDir(tmp);
   std::ofstream(dir + "/a.yaml") << "estimator: {}\n";
   EXPECT_EQ(hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/a.yaml", "--out",
                   dir + "/cmp", "--no-plots"}),
@@ -63,7 +64,8 @@ TEST(Cli, CompareWithAFailingRunExitsOneAndWritesTheTable) {
 // Sweeps are checked as `hvio run` checks its config, before any run: exit 2 for an unknown
 // key, a value of the wrong type or no value.
 TEST(Cli, CompareRefusesABadSweepBeforeAnyRun) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
   std::ofstream(dir + "/a.yaml") << "estimator: {}\n";
   const auto compare = [&](const std::string& sweep) {
     return hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/a.yaml", "--out",

@@ -10,12 +10,11 @@
 
 #include "core/error.h"
 #include "eval/fixture.h"
+#include "test_utils.h"
 
 namespace hvio::eval {
 namespace {
 namespace fs = std::filesystem;
-
-std::string testDir() { return test::freshTestDir("hvio_compare_"); }
 
 std::string readAll(const std::string& path) {
   std::ifstream in(path);
@@ -60,7 +59,8 @@ TEST(Compare, RelativeChange) {
 }
 
 TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   // The paper's IV.A numbers: RMSE reduced by 38.4 %, 89.9 % and 79.3 % in x, y and z.
   std::vector<CompareRow> rows(4);
   rows[0] = {"takeoff", "baseline", "r0", "e0", metrics(0.1, 0.2, 0.3, 1.0), ""};
@@ -117,7 +117,8 @@ TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
 // Six datasets, all with a lower ATE for paper: the exact two-sided Wilcoxon p is 2 / 2^6; the
 // upper median of the changes is -20 %, its bootstrap interval lies within their range.
 TEST(Compare, SummaryGivesTheIntervalAndTheWilcoxonP) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   std::vector<CompareRow> rows;
   const std::vector<double> paper_ate = {0.5, 0.6, 0.7, 0.8, 0.9, 0.95};
   for (size_t d = 0; d < paper_ate.size(); ++d) {
@@ -172,7 +173,8 @@ CompareOptions options(const std::string& dir) {
 }
 
 TEST(Compare, AFailedRunIsAFailedRowAndTheOthersAreStillWritten) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   CompareOptions o = options(dir);
   o.executable = fakeRun(dir, dir + "/fx/run");
@@ -204,7 +206,8 @@ TEST(Compare, AFailedRunIsAFailedRowAndTheOthersAreStillWritten) {
 
 // `hvio -q compare` (or -v) passes its log level to the runs it starts.
 TEST(Compare, RunsLogAsMuchAsTheComparison) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   CompareOptions o = options(dir);
   o.configs = {dir + "/good.yaml"};
@@ -227,7 +230,8 @@ TEST(Compare, RunsLogAsMuchAsTheComparison) {
 }
 
 TEST(Compare, PlotsPerDatasetAndPerConfig) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   CompareOptions o = options(dir);
   o.eval.plots = true;
@@ -244,7 +248,8 @@ TEST(Compare, PlotsPerDatasetAndPerConfig) {
 }
 
 TEST(Compare, EveryRunFailingStillWritesTheTables) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   CompareOptions o = options(dir);
   o.executable = "/bin/false";
@@ -255,7 +260,8 @@ TEST(Compare, EveryRunFailingStillWritesTheTables) {
 }
 
 TEST(Compare, AStaleRunIsNotEvaluatedAfterAFailure) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   CompareOptions o = options(dir);
   o.configs = {dir + "/good.yaml"};
@@ -266,7 +272,8 @@ TEST(Compare, AStaleRunIsNotEvaluatedAfterAFailure) {
 }
 
 TEST(Compare, ARunWhoseOutputCannotBeEvaluatedIsAFailedRow) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   std::ofstream(dir + "/fx/run/trajectory.csv") << "# nothing\n";
   CompareOptions o = options(dir);
@@ -278,7 +285,8 @@ TEST(Compare, ARunWhoseOutputCannotBeEvaluatedIsAFailedRow) {
 }
 
 TEST(Compare, SameNamedDatasetsAndConfigsGetDistinctRunFolders) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/a/takeoff");
   test::writeFixture(dir + "/b/takeoff");
   CompareOptions o = options(dir);
@@ -299,7 +307,8 @@ TEST(Compare, SameNamedDatasetsAndConfigsGetDistinctRunFolders) {
 // With several jobs the rows come in the same (dataset, config) order with the same numbers,
 // whichever run finishes first; a failed run keeps its row.
 TEST(Compare, SeveralJobsWriteTheSameTablesAsOne) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/a/takeoff");
   test::writeFixture(dir + "/b/lawn");
   fs::rename(dir + "/b/lawn/dataset", dir + "/b/lawn_dataset");
@@ -324,7 +333,8 @@ TEST(Compare, SeveralJobsWriteTheSameTablesAsOne) {
 
 // Each run of a pair waits for the other to start: it succeeds only if both run at once.
 TEST(Compare, JobsRunAtTheSameTime) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   const std::string runner = dir + "/meet_hvio";
   std::ofstream(runner) << "#!/bin/sh\n"
@@ -352,7 +362,8 @@ TEST(Compare, JobsRunAtTheSameTime) {
 // Each swept value is a config of its own: named in the rows, its own run folder, passed as one
 // more --set after the comparison's.
 TEST(Compare, ASweepRunsEveryConfigPerValue) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   CompareOptions o = options(dir);
   o.configs = {dir + "/good.yaml"};
@@ -388,7 +399,8 @@ TEST(Compare, ASweepRunsEveryConfigPerValue) {
 // A config or swept value the run would refuse stops the comparison before anything is run or
 // written; a bad sweep value is named as --sweep with its key.
 TEST(Compare, ABadSweepValueStopsBeforeAnyRun) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   CompareOptions o = options(dir);
   o.sweeps = {"estimator.init.start_height_m=0.5,high"};
@@ -425,7 +437,8 @@ TEST(Compare, ABadSweepValueStopsBeforeAnyRun) {
 }
 
 TEST(Compare, BadOptionsAreInputErrors) {
-  const std::string dir = testDir();
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
   CompareOptions o = options(dir);
   o.configs.push_back(dir + "/missing.yaml");
