@@ -41,6 +41,8 @@ estimator:
   pixel_deviation:
     mode: dynamic
     fixed_px: 1.5
+    tracker_px: 0.5
+    huber_px: 1.5
   backend:
     window_size: 10
     max_iterations: 8

@@ -1,5 +1,7 @@
 #include "backend/pixel_deviation.h"
 
+#include <cmath>
+
 #include "backend/reprojection_factors.h"
 
 namespace hvio::backend {
@@ -46,6 +48,13 @@ double motionFieldSigmaPx(const Vec3& p_c, const CameraMotion& motion, const Vec
   const Vec2 v_xy = normalizedProjectionJacobian(p_c) * v_c;     // eq. 11
   const Vec2 predicted = p_c.head<2>() / p_c.z() + v_xy * dt_s;  // eq. 19
   return f_px * (predicted - xy_next).norm();                    // eq. 20
+}
+
+double pooledSigmaPx(const std::vector<double>& model_px, double tracker_px) {
+  double sum_sq = 0.0;
+  for (const double m : model_px) sum_sq += m * m;
+  const double mean_sq = model_px.empty() ? 0.0 : sum_sq / static_cast<double>(model_px.size());
+  return std::sqrt(mean_sq + tracker_px * tracker_px);
 }
 
 }  // namespace hvio::backend

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "core/lie.h"
 #include "core/types.h"
@@ -45,5 +46,11 @@ CameraMotion cameraMotion(const Quat& q_w_b, const Vec3& v_w_b, const Vec3& w_b_
 // position xy_next at k+1; f_px the camera's focal length.
 double motionFieldSigmaPx(const Vec3& p_c, const CameraMotion& motion, const Vec2& xy_next,
                           double dt_s, double f_px);
+
+// The predicted variant's deviation of a track (README.md, "Pixel deviation"): the model's
+// deviations of its observations (each frozen when it first entered a solve) pooled as their
+// root mean square, plus the tracker's noise in quadrature:
+// sigma = sqrt(mean(model_px^2) + tracker_px^2); tracker_px alone without any.
+double pooledSigmaPx(const std::vector<double>& model_px, double tracker_px);
 
 }  // namespace hvio::backend

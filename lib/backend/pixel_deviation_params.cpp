@@ -2,16 +2,16 @@
 
 namespace hvio::backend {
 
-const char* pixelDeviationModeName(PixelDeviationMode mode) {
-  return mode == PixelDeviationMode::kDynamic ? "dynamic" : "fixed";
-}
-
 PixelDeviationParams loadPixelDeviationParams(const ConfigSection& section) {
   PixelDeviationParams p;
-  section.getEnum<PixelDeviationMode>(
-      "mode", {{"dynamic", PixelDeviationMode::kDynamic}, {"fixed", PixelDeviationMode::kFixed}},
-      &p.mode);
+  section.getEnum<PixelDeviationMode>("mode",
+                                      {{"dynamic", PixelDeviationMode::kDynamic},
+                                       {"fixed", PixelDeviationMode::kFixed},
+                                       {"predicted", PixelDeviationMode::kPredicted}},
+                                      &p.mode);
   section.get("fixed_px", &p.fixed_px, greaterThan(0.0));
+  section.get("tracker_px", &p.tracker_px, greaterThan(0.0));
+  section.get("huber_px", &p.huber_px, greaterThan(0.0));
   return p;
 }
 

@@ -9,6 +9,7 @@
 
 #include "backend/pixel_deviation.h"
 #include "backend/reprojection_factors.h"
+#include "core/lie.h"
 #include "core/statistics.h"
 #include "imu/imu_factor.h"
 
@@ -27,6 +28,7 @@ SE3 poseOf(const double* block) {
 // One visual residual with what outlier rejection needs to find its observation again.
 struct SlidingWindow::VisualResidual {
   std::unique_ptr<ceres::CostFunction> cost;
+  std::unique_ptr<ceres::LossFunction> loss;
   std::vector<double*> blocks;
   double sigma_px = 0.0;
   int64_t id = 0;
@@ -46,14 +48,12 @@ SlidingWindow::SlidingWindow(const BackendParams& params,
       imu_params_(imu_params),
       f0_px_(focalPx(calibration.cam0.model)),
       f1_px_(focalPx(calibration.cam1.model)),
-      T_c1_c0_(calibration.T_c0_c1().inverse()),
-      huber_(params.huber_sigmas) {}
+      T_c1_c0_(calibration.T_c0_c1().inverse()) {}
 
 SlidingWindow::~SlidingWindow() = default;
 
 std::unique_ptr<SlidingWindow::Frame> SlidingWindow::makeFrame(
-    int64_t t_ns, const frontend::FrameFeatures& features, const NavState& state,
-    const Vec3& w_b_radps) {
+    int64_t t_ns, const frontend::FrameFeatures& features, const NavState& state) {
   auto f = std::make_unique<Frame>();
   f->t_ns = t_ns;
   f->keyframe = features.stats.keyframe;
@@ -62,7 +62,6 @@ std::unique_ptr<SlidingWindow::Frame> SlidingWindow::makeFrame(
   Eigen::Map<Vec3>(f->speed_bias) = state.v_w_b;
   Eigen::Map<Vec3>(f->speed_bias + 3) = state.bias_gyro_radps;
   Eigen::Map<Vec3>(f->speed_bias + 6) = state.bias_accel_mps2;
-  f->w_b_radps = w_b_radps;
   for (const frontend::FeatureObservation& o : features.features) {
     Observation obs;
     obs.xy = o.xy;
@@ -96,7 +95,7 @@ void SlidingWindow::initialize(std::vector<init::WindowFrame> keyframes) {
     if (k > 0 && !w.imu_from_previous) {
       throw std::invalid_argument("window keyframe without the IMU from the previous one");
     }
-    auto f = makeFrame(w.t_ns, w.features, w.state, w.w_b_radps);
+    auto f = makeFrame(w.t_ns, w.features, w.state);
     f->keyframe = true;  // the initializer's window holds keyframes only
     if (k > 0) f->imu_from_previous = std::move(w.imu_from_previous);
     frames_.push_back(std::move(f));
@@ -225,31 +224,89 @@ bool SlidingWindow::eligible(int64_t id, const Track& track) const {
   return seen >= params_.min_track_frames;
 }
 
+Vec3 SlidingWindow::meanRateRadps(size_t from, size_t to) const {
+  Quat q_from_to = Quat::Identity();
+  for (size_t k = from + 1; k <= to; ++k) {
+    const imu::Preintegration& pre = *frames_[k]->imu_from_previous;
+    q_from_to = q_from_to * pre.corrected(biasOf(frames_[k - 1]->speed_bias)).q_i_j;
+  }
+  const double dt_s = 1e-9 * static_cast<double>(frames_[to]->t_ns - frames_[from]->t_ns);
+  return logQuat(q_from_to) / dt_s;
+}
+
+void SlidingWindow::freezeModelDeviations() {
+  const SE3& T_b_c0 = calibration_.cam0.T_b_c;
+  const SE3& T_b_c1 = calibration_.cam1.T_b_c;
+  const auto deviationPx = [&](const Vec3& p_w, const Frame& f, const SE3& T_b_c, const Vec2& xy,
+                               double f_px) {
+    const Vec3 p_c = (poseOf(f.pose) * T_b_c).inverse() * p_w;
+    if (!(p_c.z() > 0.0)) return params_.max_sigma_px;
+    return f_px * (p_c.head<2>() / p_c.z() - xy).norm();
+  };
+  for (auto& [id, t] : tracks_) {
+    if (!eligible(id, t)) continue;
+    const Vec3 p_w = poseOf(t.anchor->pose) * T_b_c0 *
+                     (bearingOf(t.anchor->observations.at(id).xy) / t.inverse_depth);
+    for (auto& f : frames_) {
+      if (f.get() == t.anchor) continue;
+      const auto it = f->observations.find(id);
+      if (it == f->observations.end()) continue;
+      Observation& o = it->second;
+      if (!o.model_px) o.model_px = deviationPx(p_w, *f, T_b_c0, o.xy, f0_px_);
+      if (o.xy_right && !o.model_right_px) {
+        o.model_right_px = deviationPx(p_w, *f, T_b_c1, *o.xy_right, f1_px_);
+      }
+    }
+  }
+}
+
+std::unique_ptr<ceres::LossFunction> SlidingWindow::lossFor(double sigma_px) const {
+  const double threshold = pixel_deviation_.mode == PixelDeviationMode::kPredicted
+                               ? pixel_deviation_.huber_px / sigma_px
+                               : params_.huber_sigmas;
+  return std::make_unique<ceres::HuberLoss>(threshold);
+}
+
 std::pair<double, double> SlidingWindow::sigmas(int64_t id, const Track& track) const {
   if (pixel_deviation_.mode == PixelDeviationMode::kFixed) {
     return {pixel_deviation_.fixed_px, pixel_deviation_.fixed_px};
   }
   const Frame& a = *track.anchor;
   const Observation& o = a.observations.at(id);
+  const bool predicted = pixel_deviation_.mode == PixelDeviationMode::kPredicted;
   // A measurement the model cannot explain at all (no stereo solution, no later observation)
   // gets the largest deviation.
   double sigma1 = params_.max_sigma_px;
   if (o.xy_right) {
     if (const auto st = triangulateStereo(o.xy, *o.xy_right, T_c1_c0_, f1_px_)) {
       sigma1 = st->sigma_px;  // eq. 15-17
+      if (predicted) sigma1 = std::hypot(sigma1, pixel_deviation_.tracker_px);
     }
   }
-  double sigma2 = params_.max_sigma_px;
   const auto anchor_it =
       std::find_if(frames_.begin(), frames_.end(), [&](const auto& f) { return f.get() == &a; });
+  if (predicted) {
+    std::vector<double> model_px;
+    for (auto it = anchor_it + 1; it != frames_.end(); ++it) {
+      const auto next = (*it)->observations.find(id);
+      if (next == (*it)->observations.end()) continue;
+      if (next->second.model_px) model_px.push_back(*next->second.model_px);
+      if (next->second.model_right_px) model_px.push_back(*next->second.model_right_px);
+    }
+    return {sigma1, pooledSigmaPx(model_px, pixel_deviation_.tracker_px)};
+  }
+  double sigma2 = params_.max_sigma_px;
   for (auto it = anchor_it + 1; it != frames_.end(); ++it) {
     const auto next = (*it)->observations.find(id);
     if (next == (*it)->observations.end()) continue;
     // Eq. 18-20 from the anchor frame k to the next window frame that sees the feature, with the
-    // current estimate of the anchor's state and its gyro rate minus the gyro bias.
+    // current estimate of the anchor's state and the gyro's mean rate over that interval, the
+    // one the prediction (eq. 19) spans.
     const NavState s = stateOf(a);
+    const size_t from = static_cast<size_t>(anchor_it - frames_.begin());
+    const size_t to = static_cast<size_t>(it - frames_.begin());
     const CameraMotion motion =
-        cameraMotion(s.q_w_b, s.v_w_b, a.w_b_radps - s.bias_gyro_radps, calibration_.cam0.T_b_c);
+        cameraMotion(s.q_w_b, s.v_w_b, meanRateRadps(from, to), calibration_.cam0.T_b_c);
     const double dt_s = 1e-9 * static_cast<double>((*it)->t_ns - a.t_ns);
     sigma2 = motionFieldSigmaPx(bearingOf(o.xy) / track.inverse_depth, motion, next->second.xy,
                                 dt_s, f0_px_);
@@ -271,6 +328,7 @@ std::vector<SlidingWindow::VisualResidual> SlidingWindow::visualResiduals(int64_
   if (oa.xy_right) {
     VisualResidual r;
     r.cost = std::make_unique<StereoAnchorFactor>(oa.xy, *oa.xy_right, T_c1_c0_, f1_px_ / sigma1);
+    r.loss = lossFor(sigma1);
     r.blocks = {rho};
     r.sigma_px = sigma1;
     r.id = id;
@@ -287,6 +345,7 @@ std::vector<SlidingWindow::VisualResidual> SlidingWindow::visualResiduals(int64_
     const auto add = [&](const Vec2& xy, const SE3& T_b_cj, double f_px, bool right) {
       VisualResidual r;
       r.cost = std::make_unique<TwoFrameFactor>(oa.xy, xy, T_b_c0, T_b_cj, f_px / sigma2);
+      r.loss = lossFor(sigma2);
       r.blocks = {a.pose, f->pose, rho};
       r.sigma_px = sigma2;
       r.id = id;
@@ -332,6 +391,7 @@ void SlidingWindow::optimize() {
     owned.emplace_back(biasPriorFactor());
     problem.AddResidualBlock(owned.back().get(), nullptr, frames_.front()->speed_bias);
   }
+  if (pixel_deviation_.mode == PixelDeviationMode::kPredicted) freezeModelDeviations();
   std::vector<double> sigmas_px;
   std::vector<double> stereo_sigmas_px;
   std::vector<double> temporal_sigmas_px;
@@ -339,7 +399,7 @@ void SlidingWindow::optimize() {
     if (!eligible(id, t)) continue;
     ++stats.features;
     for (VisualResidual& r : visualResiduals(id, t)) {
-      problem.AddResidualBlock(r.cost.get(), &huber_, r.blocks);
+      problem.AddResidualBlock(r.cost.get(), r.loss.get(), r.blocks);
       sigmas_px.push_back(r.sigma_px);
       (r.stereo ? stereo_sigmas_px : temporal_sigmas_px).push_back(r.sigma_px);
       ++(r.stereo ? stats.stereo_residuals : stats.temporal_residuals);
@@ -434,9 +494,7 @@ void SlidingWindow::marginalizeOldest() {
     if (t.anchor != &oldest || !eligible(id, t)) continue;
     builder.addBlock({&t.inverse_depth, false, 1}, Role::kDrop);
     for (VisualResidual& r : visualResiduals(id, t, skip)) {
-      builder.addResidual(std::move(r.cost),
-                          std::make_unique<ceres::HuberLoss>(params_.huber_sigmas),
-                          std::move(r.blocks));
+      builder.addResidual(std::move(r.cost), std::move(r.loss), std::move(r.blocks));
     }
   }
   prior_ = builder.marginalize();
@@ -462,9 +520,7 @@ NavState SlidingWindow::addFrame(int64_t t_ns, const frontend::FrameFeatures& fe
   if (t_ns <= last.t_ns) throw std::invalid_argument("frame time not after the window's newest");
   auto pre = std::make_shared<imu::Preintegration>(
       imu.integrate(last.t_ns, t_ns, biasOf(last.speed_bias), calibration_.imu));
-  // The mean rate over the frame interval, as the initializer's frames (init/window_frame.h).
-  auto frame = makeFrame(t_ns, features, imu::predictState(stateOf(last), *pre, g_w_),
-                         imu.meanRateRadps(last.t_ns, t_ns));
+  auto frame = makeFrame(t_ns, features, imu::predictState(stateOf(last), *pre, g_w_));
   frame->imu_from_previous = std::move(pre);
   frames_.push_back(std::move(frame));
   registerTracks(*frames_.back());

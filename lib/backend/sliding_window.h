@@ -1,7 +1,8 @@
 // VINS-Fusion-like sliding-window stereo VIO back end: states of the window frames (pose and
 // speed-bias blocks), features as inverse depths in their anchor frame, IMU factors between
-// consecutive frames, the three stereo reprojection residuals weighted by a fixed or the paper's
-// dynamic pixel deviation (III.F), a Schur-complement prior from the marginalized frames.
+// consecutive frames, the three stereo reprojection residuals weighted by a fixed pixel deviation,
+// the paper's dynamic one (III.F) or its predicted variant, a Schur-complement prior from the
+// marginalized frames.
 // README.md of this folder describes the factors, units and the slide.
 #pragma once
 
@@ -83,13 +84,16 @@ class SlidingWindow {
   struct Observation {
     Vec2 xy = Vec2::Zero();
     std::optional<Vec2> xy_right;
+    // Predicted mode: the observation's distance (pixels) from where the state before the first
+    // solve it entered put it, left and right image; set once, then kept.
+    std::optional<double> model_px;
+    std::optional<double> model_right_px;
   };
   struct Frame {
     int64_t t_ns = 0;
     bool keyframe = true;
     double pose[imu::kPoseSize] = {0, 0, 0, 0, 0, 0, 1};
     double speed_bias[imu::kSpeedBiasSize] = {};
-    Vec3 w_b_radps = Vec3::Zero();
     std::shared_ptr<imu::Preintegration> imu_from_previous;
     std::map<int64_t, Observation> observations;  // by feature id
   };
@@ -101,7 +105,7 @@ class SlidingWindow {
   struct VisualResidual;
 
   static std::unique_ptr<Frame> makeFrame(int64_t t_ns, const frontend::FrameFeatures& features,
-                                          const NavState& state, const Vec3& w_b_radps);
+                                          const NavState& state);
   NavState stateOf(const Frame& frame) const;
   // Starts a track for every feature first seen in `frame` (the newest).
   void registerTracks(Frame& frame);
@@ -113,8 +117,17 @@ class SlidingWindow {
   // allows.
   std::optional<double> triangulateTwoView(int64_t id, const Track& track) const;
   bool eligible(int64_t id, const Track& track) const;
-  // Pixel deviations of a track's type-1 and type-2 residuals (fixed, or paper eq. 15-20).
+  // Pixel deviations of a track's type-1 and type-2 residuals (fixed, paper eq. 15-20, or the
+  // predicted variant).
   std::pair<double, double> sigmas(int64_t id, const Track& track) const;
+  // Mean body rate (bias-corrected, rad/s) from window frame `from` to `to` > from: the rotation
+  // of their pre-integrations over the time between them.
+  Vec3 meanRateRadps(size_t from, size_t to) const;
+  // Predicted mode: sets model_px of every observation of an eligible track that has none, from
+  // the current states (the newest frame's is the IMU prediction).
+  void freezeModelDeviations();
+  // The Huber loss of a residual with deviation sigma_px.
+  std::unique_ptr<ceres::LossFunction> lossFor(double sigma_px) const;
   // The visual residuals of an eligible track, observations in `skip` left out.
   std::vector<VisualResidual> visualResiduals(int64_t id, Track& track,
                                               const Frame* skip = nullptr) const;
@@ -138,7 +151,6 @@ class SlidingWindow {
   double f1_px_;
   SE3 T_c1_c0_;
   imu::PoseManifold pose_manifold_;
-  ceres::HuberLoss huber_;
   std::deque<std::unique_ptr<Frame>> frames_;
   std::map<int64_t, Track> tracks_;
   std::shared_ptr<const MarginalizationPrior> prior_;

@@ -1,7 +1,9 @@
-// estimator.backend.* loading: defaults, overrides and every rejected value.
+// estimator.backend.* and estimator.pixel_deviation.* loading: defaults, overrides and every
+// rejected value.
 #include <gtest/gtest.h>
 
 #include "backend/backend_params.h"
+#include "backend/pixel_deviation_params.h"
 #include "test_utils.h"
 
 namespace hvio::backend {
@@ -29,6 +31,27 @@ TEST(BackendParams, BadValuesNameTheKey) {
         "max_sigma_px: 0.1", "outlier_px: -1", "num_threads: 0", "window_size: ten"}) {
     const InputError e =
         test::expectInputError([&] { load("estimator:\n  backend:\n    " + bad + "\n"); });
+    EXPECT_NE(std::string(e.what()).find(bad.substr(0, bad.find(':'))), std::string::npos)
+        << e.what();
+  }
+}
+
+PixelDeviationParams loadDeviation(const std::string& yaml) {
+  const Config config = Config::fromString(yaml, "test.yaml");
+  return loadPixelDeviationParams(config.section("estimator.pixel_deviation"));
+}
+
+TEST(PixelDeviationParams, ModesAndBadValuesNameTheKey) {
+  EXPECT_EQ(loadDeviation("").mode, PixelDeviationMode::kDynamic);
+  const PixelDeviationParams p = loadDeviation(
+      "estimator:\n  pixel_deviation:\n    mode: predicted\n    tracker_px: 0.3\n"
+      "    huber_px: 2.0\n");
+  EXPECT_EQ(p.mode, PixelDeviationMode::kPredicted);
+  EXPECT_EQ(p.tracker_px, 0.3);
+  EXPECT_EQ(p.huber_px, 2.0);
+  for (const std::string bad : {"mode: adaptive", "fixed_px: 0", "tracker_px: 0", "huber_px: -1"}) {
+    const InputError e = test::expectInputError(
+        [&] { loadDeviation("estimator:\n  pixel_deviation:\n    " + bad + "\n"); });
     EXPECT_NE(std::string(e.what()).find(bad.substr(0, bad.find(':'))), std::string::npos)
         << e.what();
   }

@@ -1,5 +1,10 @@
-// SlidingWindow's contract on bad use, and its slide on a window without features: the IMU
-// factors alone keep a resting rig at rest, and the window keeps window_size frames.
+// SlidingWindow's contract on bad use, its slide on a window without features (the IMU factors
+// alone keep a resting rig at rest, the window keeps window_size frames), and the pixel
+// deviations it weights one feature with, against their closed forms.
+#include <cmath>
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "backend/sliding_window.h"
@@ -86,6 +91,78 @@ TEST(SlidingWindow, RestsOnImuAloneAndSlides) {
   vio.addFrame(kT0 + (params.window_size + 31) * kFrameNs, keyframe, imu);
   EXPECT_EQ(static_cast<int>(vio.states().size()), params.window_size);
   EXPECT_EQ(vio.oldestTimeNs(), kT0 + 31 * kFrameNs);
+}
+
+constexpr double kF = 400.0;  // calibration()'s focal length, px
+
+// The observation of the point p_c (left camera of a resting rig at the origin, as every frame
+// of these windows) with image offsets in pixels.
+frontend::FeatureObservation observationOf(int64_t id, const Vec3& p_c, const Vec2& left_px,
+                                           const Vec2& right_px) {
+  frontend::FeatureObservation o;
+  o.id = id;
+  o.xy = p_c.head<2>() / p_c.z() + left_px / kF;
+  const Vec3 p_c1 = p_c - calibration().cam1.T_b_c.translation();
+  o.right = frontend::RightObservation();
+  o.right->xy = p_c1.head<2>() / p_c1.z() + right_px / kF;
+  return o;
+}
+
+// One feature at (0.2, -0.1, 2) m seen in every frame of a resting window with the image
+// offsets below (pixels), then in one added frame without offset; the stats of that solve.
+struct OneFeature {
+  double right_anchor_dy_px = 0.3;  // off the epipolar line: type 1's deviation
+  // Left and right offsets of the later window frames.
+  std::vector<std::pair<Vec2, Vec2>> later_px = {{Vec2(1.0, 0.0), Vec2::Zero()},
+                                                 {Vec2(0.0, 2.0), Vec2(0.5, 0.0)}};
+
+  SolveStats solve(PixelDeviationMode mode) const {
+    const Vec3 p_c(0.2, -0.1, 2.0);
+    const imu::ImuBuffer imu = restingImu(kT0 + 2'000'000'000);
+    PixelDeviationParams pixel_deviation;
+    pixel_deviation.mode = mode;
+    SlidingWindow vio(BackendParams(), pixel_deviation, calibration(), Vec3(0, 0, -kG));
+    auto window = restingWindow(static_cast<int>(later_px.size()) + 1, imu);
+    window[0].features.features = {
+        observationOf(7, p_c, Vec2::Zero(), Vec2(0.0, right_anchor_dy_px))};
+    for (size_t k = 0; k < later_px.size(); ++k) {
+      window[k + 1].features.features = {
+          observationOf(7, p_c, later_px[k].first, later_px[k].second)};
+    }
+    vio.initialize(window);
+    frontend::FrameFeatures added;
+    added.stats.keyframe = true;
+    added.features = {observationOf(7, p_c, Vec2::Zero(), Vec2::Zero())};
+    vio.addFrame(window.back().t_ns + kFrameNs, added, imu);
+    return vio.lastSolve();
+  }
+};
+
+TEST(SlidingWindow, PredictedDeviationIsItsClosedForm) {
+  const OneFeature feature;
+  const SolveStats stats = feature.solve(PixelDeviationMode::kPredicted);
+  ASSERT_EQ(stats.features, 1);
+  EXPECT_EQ(stats.stereo_residuals, 1);
+  EXPECT_EQ(stats.temporal_residuals, 6);  // left and right of three later frames
+  const double tracker_px = PixelDeviationParams().tracker_px;
+  // Type 1: the distance to the epipolar line (eq. 17) and the tracker's noise in quadrature.
+  EXPECT_NEAR(stats.median_stereo_sigma_px, std::hypot(0.3, tracker_px), 1e-9);
+  // Type 2: the offsets from where the resting states put the point (the added frame's state is
+  // the IMU prediction), pooled as their root mean square, and the tracker's noise.
+  const double mean_sq_px2 = (1.0 + 0.0 + 4.0 + 0.25 + 0.0 + 0.0) / 6.0;
+  EXPECT_NEAR(stats.median_temporal_sigma_px, std::sqrt(mean_sq_px2 + tracker_px * tracker_px),
+              1e-9);
+}
+
+TEST(SlidingWindow, DynamicDeviationIsEquations17And20) {
+  const OneFeature feature;
+  const SolveStats stats = feature.solve(PixelDeviationMode::kDynamic);
+  ASSERT_EQ(stats.features, 1);
+  const BackendParams params;
+  // Type 1 below the floor; type 2 from the anchor to the next frame only (eq. 19 at rest: no
+  // motion), whose offset is 1 px.
+  EXPECT_EQ(stats.median_stereo_sigma_px, params.min_sigma_px);
+  EXPECT_NEAR(stats.median_temporal_sigma_px, 1.0, 1e-9);
 }
 
 }  // namespace

@@ -29,10 +29,11 @@ TEST(EstimatorConfigs, AllLoadWithKnownKeys) {
        {Case{"sim_downward.yaml", InitMethod::kHomography, PixelDeviationMode::kDynamic},
         Case{"euroc.yaml", InitMethod::kPnp, PixelDeviationMode::kDynamic},
         Case{"paper.yaml", InitMethod::kHomography, PixelDeviationMode::kDynamic},
-        Case{"paper_refined.yaml", InitMethod::kHomography, PixelDeviationMode::kDynamic},
+        Case{"paper_refined.yaml", InitMethod::kHomography, PixelDeviationMode::kPredicted},
         Case{"baseline.yaml", InitMethod::kPnp, PixelDeviationMode::kFixed},
         Case{"homography_fixed.yaml", InitMethod::kHomography, PixelDeviationMode::kFixed},
-        Case{"pnp_dynamic.yaml", InitMethod::kPnp, PixelDeviationMode::kDynamic}}) {
+        Case{"pnp_dynamic.yaml", InitMethod::kPnp, PixelDeviationMode::kDynamic},
+        Case{"pnp_predicted.yaml", InitMethod::kPnp, PixelDeviationMode::kPredicted}}) {
     const EstimatorParams p = load(c.file);
     EXPECT_EQ(p.init.method, c.method) << c.file;
     EXPECT_EQ(p.pixel_deviation.mode, c.mode) << c.file;
@@ -48,7 +49,9 @@ TEST(EstimatorConfigs, PaperRefinedIsThePaperWithTheCorrections) {
   EXPECT_EQ(refined.init.homography_rotation, init::HomographyRotation::kGyro);
   EXPECT_FALSE(refined.init.fix_prior_normal);
   EXPECT_EQ(refined.init.start_height_m, paper.init.start_height_m);
-  EXPECT_EQ(refined.pixel_deviation.mode, paper.pixel_deviation.mode);
+  EXPECT_EQ(paper.pixel_deviation.mode, PixelDeviationMode::kDynamic);
+  EXPECT_EQ(refined.pixel_deviation.mode, PixelDeviationMode::kPredicted);
+  EXPECT_EQ(refined.backend.min_sigma_px, paper.backend.min_sigma_px);
 }
 
 TEST(EstimatorConfigs, TheDefaultConfigListsTheDefaults) {
