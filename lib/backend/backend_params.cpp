@@ -17,6 +17,7 @@ BackendParams loadBackendParams(const ConfigSection& section) {
       "max_sigma_px", &p.max_sigma_px,
       Check<double>{[&p](double v) { return v >= p.min_sigma_px; }, "must be >= min_sigma_px"});
   section.get("outlier_px", &p.outlier_px, greaterThan(0.0));
+  section.get("feature_outlier_px", &p.feature_outlier_px, atLeast(0.0));
   section.get("gauge_sigma_m", &p.gauge_sigma_m, greaterThan(0.0));
   section.get("gauge_sigma_rad", &p.gauge_sigma_rad, greaterThan(0.0));
   section.get("prior_gyro_bias_radps", &p.prior_gyro_bias_radps, greaterThan(0.0));

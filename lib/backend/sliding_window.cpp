@@ -86,6 +86,7 @@ void SlidingWindow::initialize(std::vector<init::WindowFrame> keyframes) {
   if (keyframes.size() < 2) throw std::invalid_argument("the window needs at least 2 keyframes");
   frames_.clear();
   tracks_.clear();
+  rejected_ids_.clear();
   prior_.reset();
   for (size_t k = 0; k < keyframes.size(); ++k) {
     init::WindowFrame& w = keyframes[k];
@@ -126,6 +127,22 @@ std::vector<NavState> SlidingWindow::states() const {
   std::vector<NavState> out;
   for (const auto& f : frames_) out.push_back(stateOf(*f));
   return out;
+}
+
+void SlidingWindow::dropRejected(Frame& frame) {
+  for (auto it = rejected_ids_.begin(); it != rejected_ids_.end();) {
+    if (frame.observations.erase(*it)) {
+      ++it;
+    } else {
+      it = rejected_ids_.erase(it);  // the track ended: its id does not come back
+    }
+  }
+}
+
+void SlidingWindow::removeFeature(int64_t id) {
+  tracks_.erase(id);
+  for (auto& f : frames_) f->observations.erase(id);
+  rejected_ids_.insert(id);
 }
 
 void SlidingWindow::registerTracks(Frame& frame) {
@@ -428,13 +445,31 @@ void SlidingWindow::optimize() {
   stats.solution_usable = summary.IsSolutionUsable();
   for (auto& f : frames_) Eigen::Map<Quat>(f->pose + 3).normalize();
 
+  std::map<int64_t, std::pair<double, int>> feature_error_px;  // sum, count
+  std::vector<double> errors_px;
   for (const VisualResidual& r : visual) {
     Vec2 res;
     r.cost->Evaluate(r.blocks.data(), res.data(), nullptr);
+    errors_px.push_back(res.norm() * r.sigma_px);
+    auto& [sum, count] = feature_error_px[r.id];
+    sum += errors_px.back();
+    ++count;
+  }
+  if (params_.feature_outlier_px > 0.0) {
+    for (const auto& [id, error] : feature_error_px) {
+      if (!(error.first / error.second <= params_.feature_outlier_px)) {
+        removeFeature(id);
+        ++stats.features_removed;
+      }
+    }
+  }
+  for (size_t k = 0; k < visual.size(); ++k) {
+    const VisualResidual& r = visual[k];
+    if (rejected_ids_.count(r.id)) continue;
     // In pixels, the same gate in both modes: in dynamic mode the deviation follows the
     // residual itself (eq. 17 is the stereo residual's epipolar part), so a gate in sigmas
     // would keep almost anything.
-    if (!(res.norm() * r.sigma_px <= params_.outlier_px)) {
+    if (!(errors_px[k] <= params_.outlier_px)) {
       Frame& f = *r.frame;
       const auto it = f.observations.find(r.id);
       if (it == f.observations.end()) continue;
@@ -522,6 +557,7 @@ NavState SlidingWindow::addFrame(int64_t t_ns, const frontend::FrameFeatures& fe
       imu.integrate(last.t_ns, t_ns, biasOf(last.speed_bias), calibration_.imu));
   auto frame = makeFrame(t_ns, features, imu::predictState(stateOf(last), *pre, g_w_));
   frame->imu_from_previous = std::move(pre);
+  dropRejected(*frame);
   frames_.push_back(std::move(frame));
   registerTracks(*frames_.back());
   triangulate();

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include <ceres/loss_function.h>
@@ -44,6 +45,7 @@ struct SolveStats {
   double initial_cost = 0.0;
   double final_cost = 0.0;
   int outliers_removed = 0;  // observations dropped after the solve (> outlier_px)
+  int features_removed = 0;  // whole features dropped after the solve (> feature_outlier_px)
   bool has_prior = false;    // a marginalization prior took part (else the gauge and bias priors)
   bool solution_usable = true;  // Ceres' Summary::IsSolutionUsable() (false: the solve failed)
 };
@@ -107,6 +109,11 @@ class SlidingWindow {
   static std::unique_ptr<Frame> makeFrame(int64_t t_ns, const frontend::FrameFeatures& features,
                                           const NavState& state);
   NavState stateOf(const Frame& frame) const;
+  // Drops the observations of rejected features from `frame` (the newest) and forgets the ids
+  // the front end no longer tracks.
+  void dropRejected(Frame& frame);
+  // Removes feature `id` from the window: its track and its observations in every frame.
+  void removeFeature(int64_t id);
   // Starts a track for every feature first seen in `frame` (the newest).
   void registerTracks(Frame& frame);
   // Removes frames_[index]: its tracks move to their next observation in the window with their
@@ -153,6 +160,8 @@ class SlidingWindow {
   imu::PoseManifold pose_manifold_;
   std::deque<std::unique_ptr<Frame>> frames_;
   std::map<int64_t, Track> tracks_;
+  // Features removed as whole-feature outliers, ignored while the front end still tracks them.
+  std::set<int64_t> rejected_ids_;
   std::shared_ptr<const MarginalizationPrior> prior_;
   double gauge_pose_[imu::kPoseSize] = {0, 0, 0, 0, 0, 0, 1};
   double prior_speed_bias_[imu::kSpeedBiasSize] = {};

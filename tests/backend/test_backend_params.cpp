@@ -28,7 +28,8 @@ TEST(BackendParams, BadValuesNameTheKey) {
   for (const std::string bad :
        {"window_size: 1", "max_iterations: 0", "huber_sigmas: 0", "min_track_frames: 1",
         "min_depth_m: 0", "max_depth_m: 0.05", "min_triangulation_angle_deg: 0", "min_sigma_px: 0",
-        "max_sigma_px: 0.1", "outlier_px: -1", "num_threads: 0", "window_size: ten"}) {
+        "max_sigma_px: 0.1", "outlier_px: -1", "feature_outlier_px: -1", "num_threads: 0",
+        "window_size: ten"}) {
     const InputError e =
         test::expectInputError([&] { load("estimator:\n  backend:\n    " + bad + "\n"); });
     EXPECT_NE(std::string(e.what()).find(bad.substr(0, bad.find(':'))), std::string::npos)

@@ -165,5 +165,38 @@ TEST(SlidingWindow, DynamicDeviationIsEquations17And20) {
   EXPECT_NEAR(stats.median_temporal_sigma_px, 1.0, 1e-9);
 }
 
+TEST(SlidingWindow, WholeFeatureOutlierIsRemovedAndStaysRemoved) {
+  BackendParams params;
+  params.feature_outlier_px = 3.0;
+  const imu::ImuBuffer imu = restingImu(kT0 + 2'000'000'000);
+  SlidingWindow vio(params, PixelDeviationParams(), calibration(), Vec3(0, 0, -kG));
+  // Five points that agree with the resting states, and feature 99, which moves 8 px in every
+  // later frame: a rig at rest explains no such motion.
+  const auto frame = [](bool outlier_moved) {
+    frontend::FrameFeatures f;
+    f.stats.keyframe = true;
+    for (int k = 0; k < 5; ++k) {
+      f.features.push_back(observationOf(k, Vec3(-0.4 + 0.2 * k, 0.1 * k - 0.2, 2.0 + 0.1 * k),
+                                         Vec2::Zero(), Vec2::Zero()));
+    }
+    const Vec2 offset_px = outlier_moved ? Vec2(8.0, 0.0) : Vec2::Zero();
+    f.features.push_back(observationOf(99, Vec3(0.1, 0.1, 2.0), offset_px, offset_px));
+    return f;
+  };
+  auto window = restingWindow(3, imu);
+  for (size_t k = 0; k < window.size(); ++k) window[k].features = frame(k > 0);
+  vio.initialize(window);
+  int64_t t_ns = window.back().t_ns;
+  vio.addFrame(t_ns += kFrameNs, frame(true), imu);
+  EXPECT_EQ(vio.lastSolve().features, 6);
+  EXPECT_EQ(vio.lastSolve().features_removed, 1);
+  // Still tracked, now where the states put it: it does not come back.
+  for (int k = 0; k < 3; ++k) {
+    vio.addFrame(t_ns += kFrameNs, frame(false), imu);
+    EXPECT_EQ(vio.lastSolve().features, 5);
+    EXPECT_EQ(vio.lastSolve().features_removed, 0);
+  }
+}
+
 }  // namespace
 }  // namespace hvio::backend
