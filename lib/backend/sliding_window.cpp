@@ -429,7 +429,9 @@ void SlidingWindow::optimize() {
     stats.max_sigma_px = *std::max_element(sigmas_px.begin(), sigmas_px.end());
   }
   stats.median_stereo_sigma_px = median(stereo_sigmas_px);
+  stats.p90_stereo_sigma_px = quantile(stereo_sigmas_px, 0.9);
   stats.median_temporal_sigma_px = median(temporal_sigmas_px);
+  stats.p90_temporal_sigma_px = quantile(temporal_sigmas_px, 0.9);
 
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_SCHUR;
@@ -447,14 +449,18 @@ void SlidingWindow::optimize() {
 
   std::map<int64_t, std::pair<double, int>> feature_error_px;  // sum, count
   std::vector<double> errors_px;
+  std::vector<double> whitened;
   for (const VisualResidual& r : visual) {
     Vec2 res;
     r.cost->Evaluate(r.blocks.data(), res.data(), nullptr);
+    whitened.push_back(res.norm());
     errors_px.push_back(res.norm() * r.sigma_px);
     auto& [sum, count] = feature_error_px[r.id];
     sum += errors_px.back();
     ++count;
   }
+  stats.median_whitened = median(whitened);
+  stats.p90_whitened = quantile(whitened, 0.9);
   if (params_.feature_outlier_px > 0.0) {
     for (const auto& [id, error] : feature_error_px) {
       if (!(error.first / error.second <= params_.feature_outlier_px)) {

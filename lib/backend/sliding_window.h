@@ -40,7 +40,13 @@ struct SolveStats {
   double min_sigma_px = 0.0;
   double max_sigma_px = 0.0;
   double median_stereo_sigma_px = 0.0;    // type 1 only
+  double p90_stereo_sigma_px = 0.0;       // its 90th percentile
   double median_temporal_sigma_px = 0.0;  // type 2 only
+  double p90_temporal_sigma_px = 0.0;
+  // The visual residuals after the solve, whitened (pixel error / sigma_px): what the weighting
+  // made of them (about 1 for a deviation that matches the errors).
+  double median_whitened = 0.0;
+  double p90_whitened = 0.0;
   int iterations = 0;
   double initial_cost = 0.0;
   double final_cost = 0.0;

@@ -3,16 +3,23 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace hvio {
 
-// The upper median of v (its middle element once sorted); 0 for an empty v.
-inline double median(std::vector<double> v) {
+// The q-quantile of v (0 <= q <= 1) as its element of rank floor(q n) once sorted (the last for
+// q = 1); 0 for an empty v.
+inline double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
+  const size_t rank =
+      std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  const auto it = v.begin() + static_cast<std::ptrdiff_t>(rank);
+  std::nth_element(v.begin(), it, v.end());
+  return *it;
 }
+
+// The upper median of v (its middle element once sorted); 0 for an empty v.
+inline double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
 }  // namespace hvio

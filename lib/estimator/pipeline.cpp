@@ -134,7 +134,7 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
             : std::vector<FailureReason>();
     if (reasons.empty()) {
       record_.trajectory.push_back(state);
-      record_.frame_stats[frame.stats_row].sigma_px = backend_->lastSolve().median_sigma_px;
+      record_.frame_stats[frame.stats_row].solve = backend_->lastSolve();
       imu_buffer_.dropBefore(backend_->oldestTimeNs());
       return;
     }

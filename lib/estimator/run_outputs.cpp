@@ -131,16 +131,27 @@ void checkRunDirectory(const std::string& out_dir) {
 
 void writeFeaturesCsv(const std::string& path, const std::vector<FrameStatsRow>& rows) {
   writeFileAtomically(path, [&](std::ostream& out) {
-    // sigma_px (paper eq. 17/20) is empty before the back end runs.
+    // The back end's columns (from sigma_px on) are empty before it runs.
     out << "#timestamp [ns],tracks,new,stereo_matches,coverage,parallax_px,keyframe,"
-           "rejected_flow,rejected_ransac,rejected_stereo,sigma_px\n";
+           "rejected_flow,rejected_ransac,rejected_stereo,sigma_px,sigma_stereo_px,"
+           "sigma_stereo_p90_px,sigma_temporal_px,sigma_temporal_p90_px,whitened_median,"
+           "whitened_p90,outliers_removed,features_removed\n";
     out << std::setprecision(6);
     for (const FrameStatsRow& r : rows) {
       const frontend::FrameStats& s = r.stats;
       out << r.t_ns << ',' << s.tracked << ',' << s.detected << ',' << s.stereo_matches << ','
           << s.coverage << ',' << s.parallax_px << ',' << (s.keyframe ? 1 : 0) << ','
           << s.rejected_flow << ',' << s.rejected_ransac << ',' << s.rejected_stereo << ',';
-      if (r.sigma_px) out << *r.sigma_px;
+      if (r.solve) {
+        const backend::SolveStats& b = *r.solve;
+        if (b.median_sigma_px) out << *b.median_sigma_px;
+        out << ',' << b.median_stereo_sigma_px << ',' << b.p90_stereo_sigma_px << ','
+            << b.median_temporal_sigma_px << ',' << b.p90_temporal_sigma_px << ','
+            << b.median_whitened << ',' << b.p90_whitened << ',' << b.outliers_removed << ','
+            << b.features_removed;
+      } else {
+        out << ",,,,,,,,";
+      }
       out << '\n';
     }
   });

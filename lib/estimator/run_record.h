@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "backend/sliding_window.h"
 #include "core/measurements.h"
 #include "frontend/frame_features.h"
 #include "imu/static_alignment.h"
@@ -23,9 +24,9 @@ struct Phase {
 struct FrameStatsRow {
   int64_t t_ns = 0;
   frontend::FrameStats stats;
-  // Median pixel deviation of the back end's visual residuals after this frame (paper eq. 17/20,
-  // or the fixed value); none before the back end runs.
-  std::optional<double> sigma_px;
+  // The back end's solve of this frame (its pixel deviations, paper eq. 17/20 or the fixed
+  // value, and whitened residuals); none before the back end runs.
+  std::optional<backend::SolveStats> solve;
 };
 
 // run.json "init": the visual-inertial initialization (paper III.B-E).

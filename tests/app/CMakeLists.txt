@@ -1,6 +1,6 @@
 hvio_add_test(test_cli SOURCES test_cli.cpp test_import.cpp DEPENDS hvio::io)
 target_compile_definitions(test_cli PRIVATE HVIO_EXE="$<TARGET_FILE:hvio>")
 add_dependencies(test_cli hvio)
-hvio_add_test(test_demo SOURCES test_demo.cpp DEPENDS hvio::core E2E)
+hvio_add_test(test_demo SOURCES test_demo.cpp DEPENDS hvio::io E2E)
 target_compile_definitions(test_demo PRIVATE HVIO_EXE="$<TARGET_FILE:hvio>")
 add_dependencies(test_demo hvio)

@@ -1,1 +1,2 @@
-hvio_add_test(test_core SOURCES test_camera.cpp test_lie.cpp test_time.cpp DEPENDS hvio::core)
+hvio_add_test(test_core SOURCES test_camera.cpp test_lie.cpp test_statistics.cpp test_time.cpp
+              DEPENDS hvio::core)

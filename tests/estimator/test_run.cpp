@@ -65,10 +65,10 @@ TEST_F(RunTest, WritesEveryOutput) {
   CsvRow row;
   int rows = 0;
   while (features.next(&row)) {
-    row.expectAtLeast(11, "features.csv row");
+    row.expectAtLeast(19, "features.csv row");
     EXPECT_GT(row.integer(1, "tracks") + row.integer(2, "new"), 20);
     EXPECT_GT(row.integer(3, "stereo_matches"), 10);
-    EXPECT_TRUE(row.text(10).empty());  // sigma_px: filled by the back end
+    for (size_t k = 10; k < 19; ++k) EXPECT_TRUE(row.text(k).empty()) << k;  // the back end's
     ++rows;
   }
   EXPECT_EQ(rows, info_.frames);
