@@ -54,7 +54,7 @@ estimator:
     min_sigma_px: 0.5
     max_sigma_px: 10.0
     outlier_px: 4.5
-    feature_outlier_px: 0.0
+    feature_outlier_px: 3.0
     gauge_sigma_m: 0.001
     gauge_sigma_rad: 0.001
     prior_gyro_bias_radps: 0.01

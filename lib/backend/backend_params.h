@@ -35,7 +35,7 @@ struct BackendParams {
   // VINS-Fusion's outliersRejection(): after a solve, a feature whose mean reprojection error
   // over its observations exceeds this (pixels; VINS-Fusion: 3) is removed from the window and
   // ignored in later frames for as long as the front end keeps tracking it. 0: off.
-  double feature_outlier_px = 0.0;
+  double feature_outlier_px = 3.0;
   // Stiffness of the 4-DoF gauge prior (position, yaw of the oldest pose) before the first
   // marginalization: far below any measurement's precision, so it fixes the unobservable
   // directions without pulling on the observable ones.
