@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The comparisons behind docs/results.md: simulate the scenarios, run the
 # VINS-Fusion-like baseline (pnp + fixed 1.5 px) and the paper system (homography + dynamic) on
-# each (the full comparison also the two ablations), evaluate, and write OUT/compare.md and
-# OUT/compare.csv.
+# each (the full and seed comparisons also paper_refined and the ablations), evaluate, and write
+# OUT/compare.md and OUT/compare.csv.
 #   scripts/compare.sh [--short | --seeds N] [--albedo-cache] [--update-results | --check-results]
 #                      [OUT]
 #     (default OUT: results/, results-short/ or results-seeds/; with --albedo-cache, -cache added)
@@ -111,10 +111,11 @@ case $mode in
     ;;
 esac
 configs=(--config configs/baseline.yaml --config configs/paper.yaml)
-# The full and seed comparisons add the two ablations, which separate the initializer's effect
-# from the pixel deviation's.
+# The full and seed comparisons add hvio's corrections (paper_refined) and the ablations, which
+# separate the initializer's effect from the pixel deviation's.
 if [ $mode != short ]; then
-  configs+=(--config configs/homography_fixed.yaml --config configs/pnp_dynamic.yaml)
+  configs+=(--config configs/paper_refined.yaml --config configs/homography_fixed.yaml
+    --config configs/pnp_dynamic.yaml --config configs/pnp_predicted.yaml)
 fi
 "$hvio" -q compare "${datasets[@]}" "${configs[@]}" --out "$out"
 if [ -n "$results" ]; then
