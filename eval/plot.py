@@ -5,7 +5,8 @@
   plot.py compare OUT_DIR                      # from OUT_DIR/compare.csv and each row's eval dir
 
 Figures follow the paper: error vs time with dashed RMSE lines (Fig. 5, 8, 10), box plots of the
-init-window errors per method (Fig. 6), histogram of the homography indicator (Fig. 9).
+init-window errors per method (Fig. 6), histogram of the homography indicator (Fig. 9); and the
+back end's pixel deviations and whitened residuals per solve (features.csv beside run.json).
 """
 import argparse
 import csv
@@ -154,6 +155,43 @@ def plot_indicator(out_dir, run_json):
     save(fig, os.path.join(out_dir, "homography_indicator.png"))
 
 
+def plot_pixel_deviation(out_dir, run_json):
+    """The back end's weighting over the run: each solve's pixel deviations (type 1 and 2, median
+    and 90th percentile) and its whitened residuals, from features.csv beside run.json."""
+    path = os.path.join(os.path.dirname(run_json), "features.csv") if run_json else ""
+    if not path or not os.path.exists(path):
+        return
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    key = next((k for k in (rows[0] if rows else {}) if k.startswith("#timestamp")), None)
+    rows = [r for r in rows if r.get("sigma_stereo_px")]
+    if key is None or not rows:
+        return
+    t0 = int(rows[0][key])
+    t = [1e-9 * (int(r[key]) - t0) for r in rows]
+    column = lambda name: [float(r[name]) for r in rows]  # noqa: E731
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for i, (kind, name) in enumerate((("type 1 (stereo)", "stereo"), ("type 2 (temporal)",
+                                                                      "temporal"))):
+        top.plot(t, column("sigma_%s_px" % name), color=COLORS[i], label=kind + " median")
+        top.plot(t, column("sigma_%s_p90_px" % name), color=COLORS[i], linestyle="--",
+                 label=kind + " 90th percentile")
+    top.set_ylabel("sigma [px]")
+    top.set_title("Pixel deviation of each solve")
+    top.legend(fontsize="small")
+    top.grid(True, alpha=0.3)
+    bottom.plot(t, column("whitened_median"), color=COLORS[2], label="median")
+    bottom.plot(t, column("whitened_p90"), color=COLORS[2], linestyle="--",
+                label="90th percentile")
+    bottom.axhline(1.0, color="k", linewidth=0.8, label="1 (errors as large as sigma)")
+    bottom.set_ylabel("error / sigma")
+    bottom.set_xlabel("t [s] from the first solve")
+    bottom.set_title("Whitened visual residuals after each solve")
+    bottom.legend(fontsize="small")
+    bottom.grid(True, alpha=0.3)
+    save(fig, os.path.join(out_dir, "pixel_deviation.png"))
+
+
 def cmd_eval(args):
     with open(os.path.join(args.out_dir, "metrics.json")) as f:
         metrics = json.load(f)
@@ -162,6 +200,7 @@ def cmd_eval(args):
     plot_position_errors(args.out_dir, e, metrics)
     plot_init_errors(args.out_dir, e, metrics)
     plot_indicator(args.out_dir, args.run_json)
+    plot_pixel_deviation(args.out_dir, args.run_json)
 
 
 def cmd_compare(args):

@@ -96,7 +96,7 @@ struct FixtureOptions {
   double float_to_s = -1.0;
 };
 
-// Writes DIR/dataset (ASL) and DIR/run (trajectory.csv, run.json).
+// Writes DIR/dataset (ASL) and DIR/run (trajectory.csv, run.json, features.csv).
 inline void writeFixture(const std::string& dir, const FixtureOptions& options = {}) {
   namespace fs = std::filesystem;
   fs::remove_all(dir);
@@ -140,6 +140,20 @@ inline void writeFixture(const std::string& dir, const FixtureOptions& options =
     init["homography_indicator"] = indicator;
     run["real_time_factor"] = 1.5;
     std::ofstream(dir + "/run/run.json") << run.dump() << '\n';
+    // features.csv as a run writes it: the back end's columns empty before its first solve.
+    std::ofstream features(dir + "/run/features.csv");
+    features << "#timestamp [ns],tracks,new,stereo_matches,coverage,parallax_px,keyframe,"
+                "rejected_flow,rejected_ransac,rejected_stereo,sigma_px,sigma_stereo_px,"
+                "sigma_stereo_p90_px,sigma_temporal_px,sigma_temporal_p90_px,whitened_median,"
+                "whitened_p90,outliers_removed,features_removed\n";
+    for (int k = 0; k < 20; ++k) {
+      features << kT0Ns + k * 50'000'000 << ",100,10,60,1,2.5,0,0,0,0";
+      if (k < 5) {
+        features << ",,,,,,,,,\n";
+      } else {
+        features << ",1.2,0.5,0.8,1.3," << 2.0 + 0.1 * k << ",0.5,1.4,2,0\n";
+      }
+    }
   }
 }
 

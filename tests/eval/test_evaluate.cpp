@@ -712,8 +712,8 @@ TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
   std::vector<std::string> names;
   for (const std::string& p : r.plots.pngs) names.push_back(fs::path(p).filename().string());
   EXPECT_EQ(names, (std::vector<std::string>{"errors_init_window.png", "errors_position.png",
-                                             "homography_indicator.png", "trajectory_side.png",
-                                             "trajectory_top.png"}));
+                                             "homography_indicator.png", "pixel_deviation.png",
+                                             "trajectory_side.png", "trajectory_top.png"}));
 }
 
 // The script beside the executable (the build tree), else in ../share/hvio (an install), else the
