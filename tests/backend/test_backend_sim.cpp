@@ -13,7 +13,7 @@ using test::VioErrors;
 
 constexpr double kClimbM = 1.0;
 
-// Bounds, for either weighting. The seed is the truth, so all error is the estimator's over the
+// Bounds, for every weighting. The seed is the truth, so all error is the estimator's over the
 // ~13 s after the seed: a VINS-Fusion-class stereo VIO drifts 1-2 % of its path (a few metres
 // here: a few centimetres), and the window's errors of depth and attitude add a few centimetres
 // more. 0.25 m is 5x that and is exceeded by any broken part: a wrong prior (a first version
@@ -33,7 +33,7 @@ PixelDeviationParams mode(PixelDeviationMode m) {
   return p;
 }
 
-TEST(SlidingWindowOnSimulation, VerticalTakeoffFixedAndDynamic) {
+TEST(SlidingWindowOnSimulation, VerticalTakeoffEveryWeighting) {
   const test::TempDir tmp;
   const test::SimFlight flight =
       test::simulateFlight("configs/sim/vertical_takeoff.yaml", {"seed=3"}, tmp / "vt");
@@ -41,16 +41,19 @@ TEST(SlidingWindowOnSimulation, VerticalTakeoffFixedAndDynamic) {
       test::runVio(flight, BackendParams(), mode(PixelDeviationMode::kFixed), kClimbM);
   const VioErrors dynamic =
       test::runVio(flight, BackendParams(), mode(PixelDeviationMode::kDynamic), kClimbM);
+  const VioErrors predicted =
+      test::runVio(flight, BackendParams(), mode(PixelDeviationMode::kPredicted), kClimbM);
   test::printErrors("vertical_takeoff fixed 1.5 px", fixed);
   test::printErrors("vertical_takeoff dynamic", dynamic);
-  for (const VioErrors& e : {fixed, dynamic}) {
+  test::printErrors("vertical_takeoff predicted", predicted);
+  for (const VioErrors& e : {fixed, dynamic, predicted}) {
     ASSERT_GT(e.frames, 200);
     EXPECT_LT(e.max_m, kMaxErrorM);
     EXPECT_LT(e.final_m, kFractionOfImuOnly * e.imu_only_final_m);
   }
 }
 
-TEST(SlidingWindowOnSimulation, ObliqueTakeoffFixedAndDynamic) {
+TEST(SlidingWindowOnSimulation, ObliqueTakeoffEveryWeighting) {
   const test::TempDir tmp;
   const test::SimFlight flight =
       test::simulateFlight("configs/sim/oblique_takeoff.yaml", {"seed=3"}, tmp / "ob");
@@ -58,8 +61,11 @@ TEST(SlidingWindowOnSimulation, ObliqueTakeoffFixedAndDynamic) {
       test::runVio(flight, BackendParams(), mode(PixelDeviationMode::kFixed), kClimbM);
   const VioErrors dynamic =
       test::runVio(flight, BackendParams(), mode(PixelDeviationMode::kDynamic), kClimbM);
+  const VioErrors predicted =
+      test::runVio(flight, BackendParams(), mode(PixelDeviationMode::kPredicted), kClimbM);
   test::printErrors("oblique_takeoff fixed 1.5 px", fixed);
   test::printErrors("oblique_takeoff dynamic", dynamic);
+  test::printErrors("oblique_takeoff predicted", predicted);
   // Looser than the vertical take-off, for a measured reason: over the helipad's smooth apron
   // at 4-8 m the front end matches only 2-8 stereo pairs per frame here (40 and more in the
   // vertical take-off), so the window's scale and height rest mostly on the IMU and the drift
@@ -67,7 +73,7 @@ TEST(SlidingWindowOnSimulation, ObliqueTakeoffFixedAndDynamic) {
   // height during the hover). Bounds: 5 % of the path at any time (the upper end of what a
   // VINS-Fusion-class estimator drifts, and below the 14 % the IMU alone reaches over the
   // same span), and half of the IMU-only error at the end.
-  for (const VioErrors& e : {fixed, dynamic}) {
+  for (const VioErrors& e : {fixed, dynamic, predicted}) {
     ASSERT_GT(e.frames, 200);
     EXPECT_LT(e.max_m, 0.05 * e.path_m);
     EXPECT_LT(e.final_m, 0.5 * e.imu_only_final_m);
