@@ -195,11 +195,13 @@ imu::ImuBias biasOf(const double* speed_bias) {
 
 }  // namespace
 
-std::optional<double> SlidingWindow::triangulateTwoView(int64_t id, const Track& track) const {
-  const Frame* last = nullptr;
+std::optional<double> SlidingWindow::triangulateTwoView(int64_t id, const Track& track,
+                                                        Frame** last_frame) const {
+  Frame* last = nullptr;
   for (const auto& f : frames_) {
     if (f.get() != track.anchor && f->observations.count(id)) last = f.get();
   }
+  *last_frame = last;
   if (!last) return std::nullopt;
   const SE3 T_ci_cj = (poseOf(track.anchor->pose) * calibration_.cam0.T_b_c).inverse() *
                       poseOf(last->pose) * calibration_.cam0.T_b_c;
@@ -226,10 +228,12 @@ void SlidingWindow::triangulate() {
         z = st->depth_m;
       }
     }
-    if (!z) z = triangulateTwoView(id, t);
+    Frame* partner = nullptr;
+    if (!z) z = triangulateTwoView(id, t, &partner);
     if (z && *z > params_.min_depth_m && *z < params_.max_depth_m) {
       t.inverse_depth = 1.0 / *z;
       t.has_depth = true;
+      if (partner) partner->observations.at(id).fixes_depth = true;
     }
   }
 }
@@ -269,7 +273,7 @@ void SlidingWindow::freezeModelDeviations() {
       const auto it = f->observations.find(id);
       if (it == f->observations.end()) continue;
       Observation& o = it->second;
-      if (!o.model_px) o.model_px = deviationPx(p_w, *f, T_b_c0, o.xy, f0_px_);
+      if (!o.model_px && !o.fixes_depth) o.model_px = deviationPx(p_w, *f, T_b_c0, o.xy, f0_px_);
       if (o.xy_right && !o.model_right_px) {
         o.model_right_px = deviationPx(p_w, *f, T_b_c1, *o.xy_right, f1_px_);
       }
@@ -284,7 +288,8 @@ std::unique_ptr<ceres::LossFunction> SlidingWindow::lossFor(double sigma_px) con
   return std::make_unique<ceres::HuberLoss>(threshold);
 }
 
-std::pair<double, double> SlidingWindow::sigmas(int64_t id, const Track& track) const {
+std::pair<double, double> SlidingWindow::sigmas(int64_t id, const Track& track,
+                                                const Frame* skip) const {
   if (pixel_deviation_.mode == PixelDeviationMode::kFixed) {
     return {pixel_deviation_.fixed_px, pixel_deviation_.fixed_px};
   }
@@ -305,6 +310,7 @@ std::pair<double, double> SlidingWindow::sigmas(int64_t id, const Track& track) 
   if (predicted) {
     std::vector<double> model_px;
     for (auto it = anchor_it + 1; it != frames_.end(); ++it) {
+      if (it->get() == skip) continue;
       const auto next = (*it)->observations.find(id);
       if (next == (*it)->observations.end()) continue;
       if (next->second.model_px) model_px.push_back(*next->second.model_px);
@@ -314,6 +320,7 @@ std::pair<double, double> SlidingWindow::sigmas(int64_t id, const Track& track) 
   }
   double sigma2 = params_.max_sigma_px;
   for (auto it = anchor_it + 1; it != frames_.end(); ++it) {
+    if (it->get() == skip) continue;
     const auto next = (*it)->observations.find(id);
     if (next == (*it)->observations.end()) continue;
     // Eq. 18-20 from the anchor frame k to the next window frame that sees the feature, with the
@@ -337,7 +344,7 @@ std::pair<double, double> SlidingWindow::sigmas(int64_t id, const Track& track) 
 
 std::vector<SlidingWindow::VisualResidual> SlidingWindow::visualResiduals(int64_t id, Track& track,
                                                                           const Frame* skip) const {
-  const auto [sigma1, sigma2] = sigmas(id, track);
+  const auto [sigma1, sigma2] = sigmas(id, track, skip);
   Frame& a = *track.anchor;
   const Observation& oa = a.observations.at(id);
   double* rho = &track.inverse_depth;
@@ -482,6 +489,7 @@ void SlidingWindow::optimize() {
       ++stats.outliers_removed;
       if (r.right) {
         it->second.xy_right.reset();
+        it->second.model_right_px.reset();
       } else {
         f.observations.erase(it);
       }

@@ -96,6 +96,9 @@ class SlidingWindow {
     // solve it entered put it, left and right image; set once, then kept.
     std::optional<double> model_px;
     std::optional<double> model_right_px;
+    // The left observation a two-view triangulation took the track's depth from: measured
+    // against that depth it is close to zero by construction, so it gets no model_px.
+    bool fixes_depth = false;
   };
   struct Frame {
     int64_t t_ns = 0;
@@ -127,12 +130,12 @@ class SlidingWindow {
   void removeFrame(size_t index);
   void triangulate();
   // Depth in the anchor's left camera from its first and last observation, if the rays' angle
-  // allows.
-  std::optional<double> triangulateTwoView(int64_t id, const Track& track) const;
+  // allows; *last is the frame of the last.
+  std::optional<double> triangulateTwoView(int64_t id, const Track& track, Frame** last) const;
   bool eligible(int64_t id, const Track& track) const;
   // Pixel deviations of a track's type-1 and type-2 residuals (fixed, paper eq. 15-20, or the
-  // predicted variant).
-  std::pair<double, double> sigmas(int64_t id, const Track& track) const;
+  // predicted variant), the observations of frame `skip` left out.
+  std::pair<double, double> sigmas(int64_t id, const Track& track, const Frame* skip) const;
   // Mean body rate (bias-corrected, rad/s) from window frame `from` to `to` > from: the rotation
   // of their pre-integrations over the time between them.
   Vec3 meanRateRadps(size_t from, size_t to) const;

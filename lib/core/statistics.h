@@ -8,12 +8,13 @@
 
 namespace hvio {
 
-// The q-quantile of v (0 <= q <= 1) as its element of rank floor(q n) once sorted (the last for
-// q = 1); 0 for an empty v.
+// The q-quantile of v (q clamped to [0, 1]) as its element of rank floor(q n) once sorted (the
+// last for q = 1; for n <= 10 the 0.9-quantile is the largest); 0 for an empty v.
 inline double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
+  const double q01 = std::clamp(q, 0.0, 1.0);
   const size_t rank =
-      std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+      std::min(v.size() - 1, static_cast<size_t>(q01 * static_cast<double>(v.size())));
   const auto it = v.begin() + static_cast<std::ptrdiff_t>(rank);
   std::nth_element(v.begin(), it, v.end());
   return *it;

@@ -34,6 +34,8 @@ imu::ImuBuffer restingImu(int64_t t_end_ns) {
   return b;
 }
 
+// n keyframes from kT0 on, at the origin and at rest but for the rotation the gyro integrates
+// (none for restingImu()).
 std::vector<init::WindowFrame> restingWindow(int n, const imu::ImuBuffer& imu) {
   std::vector<init::WindowFrame> w(n);
   for (int k = 0; k < n; ++k) {
@@ -43,6 +45,7 @@ std::vector<init::WindowFrame> restingWindow(int n, const imu::ImuBuffer& imu) {
     if (k > 0) {
       w[k].imu_from_previous = std::make_shared<imu::Preintegration>(
           imu.integrate(w[k - 1].t_ns, w[k].t_ns, imu::ImuBias(), ImuCalibration()));
+      w[k].state.q_w_b = w[k - 1].state.q_w_b * w[k].imu_from_previous->deltaQ();
     }
   }
   return w;
@@ -163,6 +166,44 @@ TEST(SlidingWindow, DynamicDeviationIsEquations17And20) {
   // motion), whose offset is 1 px.
   EXPECT_EQ(stats.median_stereo_sigma_px, params.min_sigma_px);
   EXPECT_NEAR(stats.median_temporal_sigma_px, 1.0, 1e-9);
+}
+
+// Eq. 19's rate is the gyro's mean over the interval it predicts: here the rig rests until
+// frame 1, then turns about z at 1 rad/s; the feature skips frame 1, so its prediction runs from
+// frame 0 to frame 2 and the mean rate is the angle of that span over its 100 ms.
+TEST(SlidingWindow, DynamicDeviationTakesTheRateOfThePredictedInterval) {
+  constexpr double kRateRadps = 1.0;
+  const int64_t t1 = kT0 + kFrameNs;
+  imu::ImuBuffer imu;
+  for (int64_t t = kT0; t <= kT0 + 2'000'000'000; t += kImuNs) {
+    imu.add({t, Vec3(0, 0, t > t1 ? kRateRadps : 0.0), Vec3(0, 0, kG)});
+  }
+  std::vector<init::WindowFrame> window = restingWindow(3, imu);
+  // The mid-point rule: the first sample interval after t1 integrates half the rate.
+  const double angle_rad = kRateRadps * (1e-9 * kFrameNs - 0.5e-9 * kImuNs);
+  const Vec3 p_c(0.5, 0.2, 2.0);
+  const Vec3 p_c2 = Quat(Eigen::AngleAxisd(angle_rad, Vec3::UnitZ())).conjugate() * p_c;
+  const Vec2 offset_px(2.0, 0.0);
+  window[0].features.features = {observationOf(7, p_c, Vec2::Zero(), Vec2::Zero())};
+  window[2].features.features = {observationOf(7, p_c2, offset_px, Vec2::Zero())};
+  PixelDeviationParams dynamic;
+  dynamic.mode = PixelDeviationMode::kDynamic;
+  SlidingWindow vio(BackendParams(), dynamic, calibration(), Vec3(0, 0, -kG));
+  vio.initialize(window);
+  frontend::FrameFeatures added;
+  added.stats.keyframe = true;
+  vio.addFrame(window[2].t_ns + kFrameNs, added, imu);
+  // Eq. 18-20 by hand: no translation, the mean rate about z over the 100 ms from frame 0.
+  const double dt_s = 2e-9 * kFrameNs;
+  const Vec3 w_c(0, 0, angle_rad / dt_s);
+  const Vec3 v_c = -w_c.cross(p_c);
+  const Vec2 v_xy((v_c.x() - p_c.x() / p_c.z() * v_c.z()) / p_c.z(),
+                  (v_c.y() - p_c.y() / p_c.z() * v_c.z()) / p_c.z());
+  const Vec2 predicted = p_c.head<2>() / p_c.z() + v_xy * dt_s;
+  const Vec2 measured = p_c2.head<2>() / p_c2.z() + offset_px / kF;
+  const double expected_px = kF * (predicted - measured).norm();
+  ASSERT_GT(expected_px, 1.0);  // above the floor, and unlike the rate of another interval
+  EXPECT_NEAR(vio.lastSolve().median_temporal_sigma_px, expected_px, 1e-6);
 }
 
 TEST(SlidingWindow, WholeFeatureOutlierIsRemovedAndStaysRemoved) {

@@ -14,6 +14,8 @@ TEST(Statistics, QuantileIsTheElementOfRankFloorQn) {
   EXPECT_EQ(quantile(v, 0.9), 10.0);  // rank 9
   EXPECT_EQ(quantile(v, 0.85), 9.0);  // rank 8
   EXPECT_EQ(quantile(v, 1.0), 10.0);
+  EXPECT_EQ(quantile(v, -0.5), 1.0);  // clamped
+  EXPECT_EQ(quantile(v, 2.0), 10.0);
   EXPECT_EQ(median(v), 6.0);  // the upper median
   EXPECT_EQ(median({3.0, 1.0, 2.0}), 2.0);
   EXPECT_EQ(quantile({}, 0.5), 0.0);
