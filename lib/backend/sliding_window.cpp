@@ -455,15 +455,13 @@ void SlidingWindow::optimize() {
   for (auto& f : frames_) Eigen::Map<Quat>(f->pose + 3).normalize();
 
   std::map<int64_t, std::pair<double, int>> feature_error_px;  // sum, count
-  std::vector<double> errors_px;
-  std::vector<double> whitened;
+  std::vector<double> whitened;  // pixel error / sigma_px, per residual of `visual`
   for (const VisualResidual& r : visual) {
     Vec2 res;
     r.cost->Evaluate(r.blocks.data(), res.data(), nullptr);
     whitened.push_back(res.norm());
-    errors_px.push_back(res.norm() * r.sigma_px);
     auto& [sum, count] = feature_error_px[r.id];
-    sum += errors_px.back();
+    sum += res.norm() * r.sigma_px;
     ++count;
   }
   stats.median_whitened = median(whitened);
@@ -482,7 +480,7 @@ void SlidingWindow::optimize() {
     // In pixels, the same gate in both modes: in dynamic mode the deviation follows the
     // residual itself (eq. 17 is the stereo residual's epipolar part), so a gate in sigmas
     // would keep almost anything.
-    if (!(errors_px[k] <= params_.outlier_px)) {
+    if (!(whitened[k] * r.sigma_px <= params_.outlier_px)) {
       Frame& f = *r.frame;
       const auto it = f.observations.find(r.id);
       if (it == f.observations.end()) continue;

@@ -88,8 +88,6 @@ inline size_t seedWindow(const SimFlight& f, size_t first, int window_size,
     w.t_ns = f.frames[k].t_ns;
     w.features = f.frames[k];
     w.state = inWorld(T_start_w, f.truth.at(w.t_ns));
-    w.w_b_radps = window->empty() ? f.imu.at(w.t_ns).w_b_radps
-                                  : f.imu.meanRateRadps(f.frames[k - 1].t_ns, w.t_ns);
     if (!window->empty()) {
       const NavState& prev = window->back().state;
       w.imu_from_previous = std::make_shared<imu::Preintegration>(
