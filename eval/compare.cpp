@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/statistics.h"
+#include "eval/compare_plan.h"
 #include "eval/process.h"
 #include "eval/significance.h"
 #include "eval/sweep.h"
@@ -268,75 +269,6 @@ std::vector<std::string> uniqueNames(const std::vector<std::string>& paths, bool
   return names;
 }
 
-// One (dataset, config) run: what to start, and its row once done.
-struct PlannedRun {
-  std::string dataset_dir;
-  std::vector<std::string> argv;
-  CompareRow row;
-};
-
-std::vector<std::string> runArguments(const std::string& executable, const std::string& dataset,
-                                      const std::string& config, const std::string& run_dir,
-                                      const std::vector<std::string>& overrides) {
-  std::vector<std::string> argv = {executable};
-  // The run gets this process's -q or -v: `hvio -q compare` quiets its runs too.
-  if (spdlog::get_level() >= spdlog::level::warn) {
-    argv.push_back("-q");
-  } else if (spdlog::get_level() <= spdlog::level::debug) {
-    argv.push_back("-v");
-  }
-  argv.insert(argv.end(), {"run", "--dataset", dataset, "--config", config, "--out", run_dir});
-  for (const std::string& s : overrides) argv.insert(argv.end(), {"--set", s});
-  return argv;
-}
-
-// Runs `hvio run` as a child process and evaluates its output into run->row. Touches only its
-// own run folder, so several may run at once.
-void executeRun(const EvalOptions& eval_options, PlannedRun* run) {
-  CompareRow& row = run->row;
-  std::error_code ec;
-  // A stale run from an earlier comparison must not be evaluated in place of a failed one.
-  fs::remove_all(row.run_dir, ec);
-  const int rc = runProcess(run->argv);
-  if (rc != 0) {
-    row.failure = fmt::format("hvio run exited with {}", rc);
-  } else {
-    EvalOptions eval = eval_options;
-    eval.dataset_dir = run->dataset_dir;
-    eval.run_dir = row.run_dir;
-    eval.out_dir = (fs::path(row.run_dir) / "eval").string();
-    try {
-      row.metrics = evaluateRun(eval).metrics;
-      row.eval_dir = eval.out_dir;
-    } catch (const std::exception& e) {
-      // One unreadable run must not lose the other rows.
-      row.failure = std::string("evaluation failed: ") + e.what();
-    }
-  }
-  if (!row.metrics) spdlog::error("{} on {}: {}", row.config, row.dataset, row.failure);
-}
-
-// Every config with --set, then with each swept value, as its run will load it, so that a bad
-// config or sweep stops the comparison before its first run. A sweep's value is checked on its
-// own (the keys of several sweeps are distinct, their values independent).
-void checkConfigs(const CompareOptions& options, const std::vector<Sweep>& sweeps) {
-  for (const std::string& config : options.configs) {
-    options.check_config(config, options.overrides);
-    for (const Sweep& sweep : sweeps) {
-      for (const std::string& value : sweep.values) {
-        std::vector<std::string> overrides = options.overrides;
-        overrides.push_back(sweep.key + "=" + value);
-        try {
-          options.check_config(config, overrides);
-        } catch (const InputError& e) {
-          throw InputError("--sweep", 0, sweep.key,
-                           "value '" + value + "' with " + config + ": " + e.what());
-        }
-      }
-    }
-  }
-}
-
 // Calls task(i) for every i in [0, count) on up to `jobs` threads (this one among them), each
 // taking the next index when it is done with one. The first exception a task throws is rethrown
 // here once every thread has stopped.
@@ -360,6 +292,92 @@ void forEachParallel(size_t count, int jobs, const std::function<void(size_t)>& 
   work();
   for (std::thread& t : helpers) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+// The runs get this process's -q or -v: `hvio -q compare` quiets its runs too.
+std::string logFlag() {
+  if (spdlog::get_level() >= spdlog::level::warn) return "-q";
+  if (spdlog::get_level() <= spdlog::level::debug) return "-v";
+  return "";
+}
+
+// Runs `hvio run` as a child process and evaluates its output into RUN_DIR/eval, or records why
+// not (compare_plan.h). Touches only its own run's files, so several may run at once.
+void executeRun(const ComparePlan& plan, const PlannedRun& run) {
+  // A stale run from an earlier try must not be collected in place of a failed one.
+  clearRun(run);
+  recordStart(run);
+  std::string failure;
+  const int rc = runProcess(runArgv(plan, run));
+  if (rc != 0) {
+    failure = fmt::format("hvio run exited with {}", rc);
+  } else {
+    EvalOptions eval = plan.eval;
+    eval.dataset_dir = run.dataset_dir;
+    eval.run_dir = run.run_dir;
+    eval.out_dir = (fs::path(run.run_dir) / "eval").string();
+    try {
+      evaluateRun(eval);
+    } catch (const std::exception& e) {
+      // One unreadable run must not lose the other rows.
+      failure = std::string("evaluation failed: ") + e.what();
+    }
+  }
+  if (failure.empty()) {
+    recordSuccess(run);
+    return;
+  }
+  recordFailure(run, failure);
+  spdlog::error("{} on {}: {}", run.config, run.dataset, failure);
+}
+
+// Runs plan.runs[i] for every i in `which`, `jobs` at a time, in that order of starting.
+void executeRuns(const ComparePlan& plan, const std::vector<size_t>& which, int jobs) {
+  forEachParallel(which.size(), jobs, [&](size_t k) {
+    const PlannedRun& run = plan.runs[which[k]];
+    spdlog::info("[{}/{}] run {} on {}", k + 1, which.size(), run.config, run.dataset);
+    executeRun(plan, run);
+  });
+}
+
+// The rows of every planned run from disk, the tables and the plots.
+CompareResult tabulate(const ComparePlan& plan, const PlotOptions& plot) {
+  CompareResult result;
+  for (const PlannedRun& run : plan.runs) {
+    result.rows.push_back(collectRow(run));
+    if (!result.rows.back().metrics) ++result.failed;
+  }
+  const fs::path out(plan.out_dir);
+  writeComparison(result.rows, plan.out_dir);
+  result.compare_md = (out / "compare.md").string();
+  result.compare_csv = (out / "compare.csv").string();
+  result.plan_json = (out / "plan.json").string();
+  result.jobs_txt = (out / "jobs.txt").string();
+  if (plan.eval.plots && result.failed < result.rows.size()) {
+    result.plots = plotComparison(plot, plan.out_dir);
+  }
+  return result;
+}
+
+// Every config with --set, then with each swept value, as its run will load it, so that a bad
+// config or sweep stops the comparison before its first run. A sweep's value is checked on its
+// own (the keys of several sweeps are distinct, their values independent).
+void checkConfigs(const CompareOptions& options, const std::vector<Sweep>& sweeps) {
+  for (const std::string& config : options.configs) {
+    options.check_config(config, options.overrides);
+    for (const Sweep& sweep : sweeps) {
+      for (const std::string& value : sweep.values) {
+        std::vector<std::string> overrides = options.overrides;
+        overrides.push_back(sweep.key + "=" + value);
+        try {
+          options.check_config(config, overrides);
+        } catch (const InputError& e) {
+          throw InputError("--sweep", 0, sweep.key,
+                           "value '" + value + "' with " + config + ": " + e.what());
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -427,46 +445,64 @@ CompareResult runComparison(const CompareOptions& options) {
   fs::create_directories(out / "runs", ec);
   if (ec) throw InputError(options.out_dir, 0, "--out", "cannot create: " + ec.message());
 
-  // Every run is planned here, on this thread, so that the workers only fill in their own row.
+  // Every run is planned here, before any starts, and written down for --collect and --resume.
+  ComparePlan plan;
+  plan.out_dir = fs::absolute(out).lexically_normal().string();
+  plan.executable = options.executable == "/proc/self/exe"
+                        ? fs::read_symlink(options.executable).string()
+                        : fs::absolute(options.executable).lexically_normal().string();
+  plan.log_flag = logFlag();
+  plan.eval = options.eval;
   const std::vector<std::string> dataset_names = uniqueNames(options.datasets, false);
   const std::vector<std::string> config_names = uniqueNames(options.configs, true);
-  std::vector<PlannedRun> plan;
   for (size_t d = 0; d < options.datasets.size(); ++d) {
     for (size_t c = 0; c < options.configs.size(); ++c) {
       for (const SweepPoint& point : points) {
         PlannedRun run;
-        run.dataset_dir = options.datasets[d];
-        run.row.dataset = dataset_names[d];
-        run.row.config = config_names[c] + (point.name.empty() ? "" : "@" + point.name);
-        run.row.run_dir = (out / "runs" / (run.row.dataset + "__" + run.row.config)).string();
-        std::vector<std::string> overrides = options.overrides;
-        overrides.insert(overrides.end(), point.overrides.begin(), point.overrides.end());
-        run.argv = runArguments(options.executable, run.dataset_dir, options.configs[c],
-                                run.row.run_dir, overrides);
-        plan.push_back(std::move(run));
+        run.dataset = dataset_names[d];
+        run.config = config_names[c] + (point.name.empty() ? "" : "@" + point.name);
+        run.dataset_dir = fs::absolute(options.datasets[d]).lexically_normal().string();
+        run.config_file = fs::absolute(options.configs[c]).lexically_normal().string();
+        run.overrides = options.overrides;
+        run.overrides.insert(run.overrides.end(), point.overrides.begin(), point.overrides.end());
+        run.run_dir =
+            (fs::path(plan.out_dir) / "runs" / (run.dataset + "__" + run.config)).string();
+        plan.runs.push_back(std::move(run));
       }
     }
   }
-
-  // The workers take the runs in plan order: i + 1 counts them as they start.
-  forEachParallel(plan.size(), options.jobs, [&](size_t i) {
-    PlannedRun& run = plan[i];
-    spdlog::info("[{}/{}] run {} on {}", i + 1, plan.size(), run.row.config, run.row.dataset);
-    executeRun(options.eval, &run);
-  });
-
-  CompareResult result;
-  for (PlannedRun& run : plan) {
-    if (!run.row.metrics) ++result.failed;
-    result.rows.push_back(std::move(run.row));
+  writePlan(plan);
+  if (options.plan_only) {
+    CompareResult result;
+    result.plan_json = (fs::path(plan.out_dir) / "plan.json").string();
+    result.jobs_txt = (fs::path(plan.out_dir) / "jobs.txt").string();
+    result.planned = plan.runs.size();
+    return result;
   }
-  writeComparison(result.rows, options.out_dir);
-  result.compare_md = (out / "compare.md").string();
-  result.compare_csv = (out / "compare.csv").string();
-  if (options.eval.plots && result.failed < result.rows.size()) {
-    result.plots = plotComparison(options.eval.plot, options.out_dir);
+  std::vector<size_t> all(plan.runs.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  executeRuns(plan, all, options.jobs);
+  return tabulate(plan, options.eval.plot);
+}
+
+CompareResult collectComparison(const CollectOptions& options) {
+  if (options.jobs < 1) {
+    throw InputError("--jobs", 0, "--jobs",
+                     "must be at least 1, not " + std::to_string(options.jobs));
   }
-  return result;
+  if (!fs::is_directory(options.out_dir)) {
+    throw InputError(options.out_dir, 0, "--collect", "folder does not exist");
+  }
+  const ComparePlan plan = readPlan(options.out_dir);
+  if (options.resume) {
+    std::vector<size_t> missing;
+    for (size_t i = 0; i < plan.runs.size(); ++i) {
+      if (!collectRow(plan.runs[i]).metrics) missing.push_back(i);
+    }
+    spdlog::info("resume: {} of {} runs to do", missing.size(), plan.runs.size());
+    executeRuns(plan, missing, options.jobs);
+  }
+  return tabulate(plan, options.plot);
 }
 
 }  // namespace hvio::eval

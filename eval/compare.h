@@ -53,24 +53,43 @@ struct CompareOptions {
   std::string executable = "/proc/self/exe";  // the hvio binary that provides `run`
   int jobs = 1;      // runs at once, each its own child process (with its evaluation); at least 1
   EvalOptions eval;  // frame, align, params, plots; its dataset/run/out fields are set per run
+  bool plan_only = false;  // write OUT/plan.json and OUT/jobs.txt, run nothing
 };
 
 struct CompareResult {
-  std::vector<CompareRow> rows;
+  std::vector<CompareRow> rows;  // empty for --plan-only
   size_t failed = 0;
+  size_t planned = 0;  // runs in the plan, for --plan-only
   std::string compare_md;
   std::string compare_csv;
+  std::string plan_json;
+  std::string jobs_txt;
   PlotResult plots;
 };
 
-// Runs `<executable> [-q|-v] run --dataset D --config C --out OUT/runs/<dataset>__<config>
-// [--set ...]` (-q or -v after the log level) for every pair, and with sweeps for every
-// combination of swept values (config `<config>@K=V`, its values passed as more --set),
-// options.jobs at a time; evaluates each successful run into its run folder's eval/, then writes
-// the comparison. The rows are in (dataset, config, sweep) order whatever order the runs finish in.
-// A failed run (non-zero exit, or an evaluation error) is a row marked failed; the others are still
-// written. Throws InputError, before any run, only for bad options (no dataset, no config,
-// jobs < 1, a bad sweep, a config that check_config refuses).
+// Plans a run of every config on every dataset, and with sweeps of every combination of swept
+// values (config `<config>@K=V`, its values passed as more --set), and writes the plan as
+// OUT/plan.json and OUT/jobs.txt (eval/compare_plan.h). Then, unless plan_only, runs
+// `<executable> [-q|-v] run --dataset D --config C --out OUT/runs/<dataset>__<config> [--set ...]`
+// for each (-q or -v after the log level), options.jobs at a time, evaluates each successful run
+// into its run folder's eval/ and writes the comparison. The rows are in (dataset, config, sweep)
+// order whatever order the runs finish in. A failed run (non-zero exit, or an evaluation error)
+// is a row marked failed; the others are still written. Throws InputError, before any run, only
+// for bad options (no dataset, no config, jobs < 1, a bad sweep, a config that check_config
+// refuses).
 CompareResult runComparison(const CompareOptions& options);
+
+struct CollectOptions {
+  std::string out_dir;  // a compare output: holds plan.json
+  bool resume = false;  // first run again every run that has no evaluation
+  int jobs = 1;         // runs at once for resume
+  PlotOptions plot;
+};
+
+// `hvio compare --collect OUT [--resume]`: the tables (and plots, if planned) of whatever runs
+// of OUT's plan are there, by whichever engine ran them; the missing and failed ones are rows
+// that say why. With resume, first runs those again as runComparison does. Throws InputError for
+// a folder that is not a compare output or a bad plan.json.
+CompareResult collectComparison(const CollectOptions& options);
 
 }  // namespace hvio::eval

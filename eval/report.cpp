@@ -6,9 +6,11 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include "core/error.h"
 #include "core/time.h"
 #include "io/atomic_file.h"
 #include "io/json.h"
+#include "io/yaml_util.h"
 
 namespace hvio::eval {
 namespace {
@@ -212,6 +214,120 @@ void writeMetricsJson(const std::string& path, const Metrics& m, const ReportCon
   }
   al["translation_enu_m"] = vecJson(c.alignment.t, "x", "y", "z");
   writeFileAtomically(path, [&](std::ostream& out) { out << j.dump() << '\n'; });
+}
+
+namespace {
+
+// metrics.json as read back: every key required, null where the writer writes null.
+class MetricsReader {
+ public:
+  explicit MetricsReader(std::string path) : path_(std::move(path)) {}
+
+  YAML::Node map(const YAML::Node& parent, const std::string& key) const {
+    const YAML::Node node = requireKey(parent, key, path_);
+    if (!node.IsMap()) throw InputError(path_, yamlLine(node), key, "is not an object");
+    return node;
+  }
+  bool isNull(const YAML::Node& parent, const std::string& key) const {
+    return requireKey(parent, key, path_).IsNull();
+  }
+  double number(const YAML::Node& parent, const std::string& key) const {
+    return yamlDouble(requireKey(parent, key, path_), key, path_);
+  }
+  std::optional<double> optionalNumber(const YAML::Node& parent, const std::string& key) const {
+    if (isNull(parent, key)) return std::nullopt;
+    return number(parent, key);
+  }
+  std::string text(const YAML::Node& parent, const std::string& key) const {
+    return yamlString(requireKey(parent, key, path_), key, path_);
+  }
+  Vec3 vec(const YAML::Node& parent, const std::string& key, const char* a, const char* b,
+           const char* c) const {
+    const YAML::Node v = map(parent, key);
+    return Vec3(number(v, a), number(v, b), number(v, c));
+  }
+  std::optional<AxisRmse> axis(const YAML::Node& parent, const std::string& key) const {
+    if (isNull(parent, key)) return std::nullopt;
+    const YAML::Node v = map(parent, key);
+    return AxisRmse{number(v, "x"), number(v, "y"), number(v, "z"), number(v, "norm")};
+  }
+
+ private:
+  std::string path_;
+};
+
+template <typename Enum>
+Enum parseName(const YAML::Node& parent, const std::string& key, const std::string& path,
+               const std::vector<Enum>& values) {
+  const YAML::Node node = requireKey(parent, key, path);
+  const std::string name = yamlString(node, key, path);
+  for (const Enum v : values) {
+    if (name == toString(v)) return v;
+  }
+  throw InputError(path, yamlLine(node), key, "unknown value '" + name + "'");
+}
+
+}  // namespace
+
+EvalFrame readFrame(const YAML::Node& parent, const std::string& path) {
+  return parseName(parent, "frame", path, std::vector<EvalFrame>{EvalFrame::kEnu, EvalFrame::kNed});
+}
+
+AlignMethod readAlign(const YAML::Node& parent, const std::string& path) {
+  return parseName(parent, "align", path,
+                   std::vector<AlignMethod>{AlignMethod::kPosYaw, AlignMethod::kSe3,
+                                            AlignMethod::kSim3, AlignMethod::kNone});
+}
+
+Metrics readMetricsJson(const std::string& path) {
+  const YAML::Node root = loadYamlFile(path);
+  if (!root.IsMap()) throw InputError(path, 1, "", "metrics.json is not a JSON object");
+  const MetricsReader r(path);
+  Metrics m;
+  m.frame = readFrame(root, path);
+  m.align = readAlign(root, path);
+  if (!r.isNull(root, "init_window")) {
+    const YAML::Node iw = r.map(root, "init_window");
+    WindowMetrics w;
+    w.t_start_s = r.number(iw, "t_start");
+    w.t_end_s = r.number(iw, "t_end");
+    w.translation_m = r.axis(iw, "rmse_translation_m");
+    w.velocity_mps = r.axis(iw, "rmse_velocity_mps");
+    if (!r.isNull(iw, "rmse_euler_deg"))
+      w.euler_deg = r.vec(iw, "rmse_euler_deg", "roll", "pitch", "yaw");
+    w.samples = static_cast<size_t>(yamlInt(requireKey(iw, "samples", path), "samples", path));
+    m.init_window = w;
+  }
+  const YAML::Node l = r.map(root, "long_term");
+  LongTermMetrics& lt = m.long_term;
+  lt.duration_s = r.number(l, "duration_s");
+  lt.distance_m = r.number(l, "distance_m");
+  lt.distance_source = r.text(l, "distance_source");
+  const std::optional<AxisRmse> ate = r.axis(l, "ate_rmse_m");
+  if (!ate) throw InputError(path, yamlLine(l["ate_rmse_m"]), "ate_rmse_m", "is null");
+  lt.ate_m = *ate;
+  lt.max_abs_error_m = r.vec(l, "max_abs_error_m", "x", "y", "z");
+  lt.final_drift_m = r.number(l, "final_drift_m");
+  lt.drift_percent = r.optionalNumber(l, "drift_percent_of_distance");
+  const YAML::Node rpe = requireKey(l, "rpe", path);
+  if (!rpe.IsSequence()) throw InputError(path, yamlLine(rpe), "rpe", "is not an array");
+  for (const YAML::Node& s : rpe) {
+    RpeSegment segment;
+    segment.segment_m = r.number(s, "segment_m");
+    segment.trans_rmse_m = r.number(s, "trans_rmse_m");
+    segment.rot_rmse_deg = r.optionalNumber(s, "rot_rmse_deg");
+    segment.pairs = static_cast<size_t>(yamlInt(requireKey(s, "pairs", path), "pairs", path));
+    lt.rpe.push_back(segment);
+  }
+  lt.t_start_s = r.number(l, "t_start");
+  lt.t_end_s = r.number(l, "t_end");
+  if (!r.isNull(root, "initialized")) {
+    m.initialized = yamlBool(requireKey(root, "initialized", path), "initialized", path);
+  }
+  m.init_time_s = r.optionalNumber(root, "init_time_s");
+  if (!r.isNull(root, "init_method")) m.init_method = r.text(root, "init_method");
+  m.real_time_factor = r.optionalNumber(root, "real_time_factor");
+  return m;
 }
 
 }  // namespace hvio::eval

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "eval/alignment.h"
 #include "eval/evaluate.h"
 
@@ -58,5 +60,15 @@ struct ReportContext {
 void writeErrorsCsv(const std::string& path, const std::vector<ErrorRow>& rows);
 void writeTableMd(const std::string& path, const Metrics& m, const ReportContext& context);
 void writeMetricsJson(const std::string& path, const Metrics& m, const ReportContext& context);
+
+// The metrics of a metrics.json that writeMetricsJson wrote, exactly as they were (the report
+// context is not read back). Throws InputError naming the file, line and field of what is
+// missing or mistyped.
+Metrics readMetricsJson(const std::string& path);
+
+// The "frame" and "align" members of a JSON object read with yaml-cpp (metrics.json, plan.json);
+// InputError naming the file, line and key for a missing or unknown name.
+EvalFrame readFrame(const YAML::Node& parent, const std::string& path);
+AlignMethod readAlign(const YAML::Node& parent, const std::string& path);
 
 }  // namespace hvio::eval

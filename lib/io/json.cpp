@@ -4,6 +4,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include <spdlog/fmt/fmt.h>
+
 namespace hvio {
 namespace {
 
@@ -84,7 +86,8 @@ void Json::write(std::ostream& out, int indent, int depth) const {
       return;
     case Kind::kNumber:
       if (std::isfinite(number_)) {
-        out << std::setprecision(10) << number_;
+        // The shortest text that reads back as the same double.
+        out << fmt::format("{}", number_);
       } else {
         out << "null";
       }

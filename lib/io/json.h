@@ -1,5 +1,6 @@
 // Minimal JSON document builder for run.json and metrics.json (read back with yaml-cpp, which
-// parses JSON). Keys keep insertion order; non-finite numbers are written as null.
+// parses JSON). Keys keep insertion order; a number is written as the shortest text that reads
+// back as the same double, a non-finite one as null.
 #pragma once
 
 #include <cstdint>

@@ -84,5 +84,37 @@ TEST(Cli, CompareRefusesABadSweepBeforeAnyRun) {
       << csv.str();
 }
 
+// Planned, collected and resumed from the command line: each run a line of jobs.txt; a folder
+// that is not a compare output, --resume alone or a run setting beside --collect is exit 2.
+TEST(Cli, ComparePlanCollectAndResume) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
+  std::ofstream(dir + "/a.yaml") << "estimator: {}\n";
+  const hvio::test::CliResult plan =
+      hvio::test::runHvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/a.yaml",
+                           "--out", dir + "/cmp", "--no-plots", "--plan-only"});
+  EXPECT_EQ(plan.exit_code, 0) << plan.err;
+  EXPECT_NE(plan.out.find("jobs: " + dir + "/cmp/jobs.txt (1 runs"), std::string::npos) << plan.out;
+  EXPECT_TRUE(fs::exists(dir + "/cmp/plan.json"));
+  EXPECT_FALSE(fs::exists(dir + "/cmp/compare.csv"));
+  // Nothing has run: the table says so, and the collect is a failure (exit 1).
+  const hvio::test::CliResult collect = hvio::test::runHvio({"compare", "--collect", dir + "/cmp"});
+  EXPECT_EQ(collect.exit_code, 1);
+  EXPECT_NE(collect.out.find("- dataset / a: not run"), std::string::npos) << collect.out;
+  // Resumed, the run fails (the fixture has no images) and says how.
+  EXPECT_EQ(hvio({"compare", "--collect", dir + "/cmp", "--resume", "--jobs", "1"}), 1);
+  std::stringstream csv;
+  csv << std::ifstream(dir + "/cmp/compare.csv").rdbuf();
+  EXPECT_NE(csv.str().find("hvio run exited with 2"), std::string::npos) << csv.str();
+
+  EXPECT_EQ(hvio({"compare", "--collect", dir}), 2);
+  EXPECT_EQ(hvio({"compare", "--collect", dir + "/missing"}), 2);
+  EXPECT_EQ(hvio({"compare", "--collect", dir + "/cmp", "--dataset", dir + "/dataset"}), 2);
+  EXPECT_EQ(hvio({"compare", "--collect", dir + "/cmp", "--no-plots"}), 2);
+  EXPECT_EQ(hvio({"compare", "--collect", dir + "/cmp", "--jobs", "0"}), 2);
+  EXPECT_EQ(hvio({"compare", "--out", dir + "/cmp", "--resume"}), 2);
+  EXPECT_EQ(hvio({"compare", "--out", dir + "/cmp2"}), 2);  // no dataset, no config
+}
+
 }  // namespace
 }  // namespace hvio::eval

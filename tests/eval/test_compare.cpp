@@ -6,9 +6,12 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/wait.h>
+
 #include <spdlog/spdlog.h>
 
 #include "core/error.h"
+#include "eval/compare_plan.h"
 #include "eval/fixture.h"
 #include "test_utils.h"
 
@@ -140,19 +143,31 @@ TEST(Compare, SummaryGivesTheIntervalAndTheWilcoxonP) {
 }
 
 // A stand-in for `hvio run`: copies a prepared run into --out, fails for configs named *bad*,
-// and records its arguments.
-std::string fakeRun(const std::string& dir, const std::string& prepared_run) {
+// and records its arguments; with KILL_PARENT set it kills the shell that started it, as a job
+// killed with its shell. As `hvio eval` it copies a prepared evaluation into RUN/eval (and fails
+// without one).
+std::string fakeRun(const std::string& dir, const std::string& prepared_run,
+                    const std::string& prepared_eval = "") {
   std::string path = dir + "/fake_hvio";
   std::ofstream(path) << "#!/bin/sh\n"
                          "echo \"$@\" >> '"
                       << dir
                       << "/calls.txt'\n"
-                         "out=''; cfg=''\n"
+                         "out=''; cfg=''; run=''; command=''\n"
                          "while [ $# -gt 0 ]; do\n"
                          "  case \"$1\" in --out) out=\"$2\"; shift;; --config) cfg=\"$2\"; "
-                         "shift;; esac\n"
+                         "shift;; --run) run=\"$2\"; shift;; run|eval) command=\"$1\";; esac\n"
                          "  shift\n"
                          "done\n"
+                         "if [ \"$command\" = eval ]; then\n"
+                         "  [ -n '"
+                      << prepared_eval
+                      << "' ] || exit 5\n"
+                         "  mkdir -p \"$run/eval\" && exec cp '"
+                      << prepared_eval
+                      << "'/metrics.json \"$run/eval/\"\n"
+                         "fi\n"
+                         "[ -n \"$KILL_PARENT\" ] && kill -KILL $PPID && exit 9\n"
                          "case \"$cfg\" in *bad*) exit 3;; esac\n"
                          "mkdir -p \"$out\" && cp '"
                       << prepared_run << "'/* \"$out\"/\n";
@@ -468,6 +483,173 @@ TEST(Compare, BadOptionsAreInputErrors) {
       EXPECT_EQ(e.field(), "--jobs");
     }
   }
+}
+
+// The fixture's run evaluated as `hvio eval` would, for the fake's eval to hand out.
+std::string preparedEval(const std::string& dir) {
+  EvalOptions e;
+  e.dataset_dir = dir + "/fx/dataset";
+  e.run_dir = dir + "/fx/run";
+  e.out_dir = dir + "/prepared_eval";
+  e.plots = false;
+  evaluateRun(e);
+  return e.out_dir;
+}
+
+// The exit status of a shell command.
+int shellStatus(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+size_t lines(const std::string& path) { return readCsv(path).size(); }
+
+TEST(CompareScaleOut, PlanOnlyWritesTheJobsAndRunsNothing) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  o.sweeps = {"estimator.init.start_height_m=0.5,2"};
+  o.plan_only = true;
+  const CompareResult r = runComparison(o);
+  EXPECT_EQ(r.planned, 4u);
+  EXPECT_TRUE(r.rows.empty());
+  EXPECT_EQ(lines(r.jobs_txt), 4u);
+  EXPECT_FALSE(fs::exists(dir + "/calls.txt"));
+  EXPECT_TRUE(fs::is_empty(dir + "/out/runs"));
+  const ComparePlan plan = readPlan(dir + "/out");
+  ASSERT_EQ(plan.runs.size(), 4u);
+  EXPECT_EQ(plan.executable, dir + "/fake_hvio");
+  EXPECT_EQ(plan.runs[1].config, "good@estimator.init.start_height_m=2");
+  EXPECT_EQ(plan.runs[1].config_file, dir + "/good.yaml");
+  EXPECT_EQ(plan.runs[1].overrides,
+            (std::vector<std::string>{"estimator.pixel_deviation.mode=fixed",
+                                      "estimator.init.start_height_m=2"}));
+  EXPECT_EQ(plan.runs[3].run_dir, dir + "/out/runs/dataset__bad@estimator.init.start_height_m=2");
+  EXPECT_FALSE(plan.eval.plots);
+  EXPECT_EQ(hvio::test::readText(r.jobs_txt).find("--no-plots") != std::string::npos, true);
+}
+
+// jobs.txt run line by line by /bin/sh, as a Slurm array or GNU parallel would, collects to the
+// same tables as the comparison that runs them itself; a failing line says why and exits so.
+TEST(CompareScaleOut, JobsRunByTheShellCollectAsTheComparisonDoes) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.configs = {dir + "/good.yaml", dir + "/it's good.yaml", dir + "/bad.yaml"};
+  std::ofstream(dir + "/it's good.yaml") << "base: x.yaml\n";
+  o.executable = fakeRun(dir, dir + "/fx/run", preparedEval(dir));
+  const std::string itself = readAll(runComparison(o).compare_csv);
+
+  o.plan_only = true;
+  const CompareResult planned = runComparison(o);
+  std::ifstream jobs(planned.jobs_txt);
+  std::vector<int> status;
+  for (std::string line; std::getline(jobs, line);) {
+    std::ofstream(dir + "/job.sh") << line << '\n';
+    status.push_back(shellStatus("/bin/sh '" + dir + "/job.sh'"));
+  }
+  EXPECT_EQ(status, (std::vector<int>{0, 0, 3}));
+  EXPECT_EQ(readAll(dir + "/out/runs/dataset__bad.failed"), "hvio run exited with 3\n");
+  CollectOptions c;
+  c.out_dir = dir + "/out";
+  const CompareResult collected = collectComparison(c);
+  EXPECT_EQ(collected.failed, 1u);
+  EXPECT_EQ(collected.rows[2].failure, "hvio run exited with 3");
+  EXPECT_EQ(readAll(collected.compare_csv), itself);
+  // The eval step of a line fails on its own record.
+  fs::remove_all(dir + "/out/runs/dataset__good");
+  o.executable = fakeRun(dir, dir + "/fx/run");  // no evaluation to hand out
+  o.configs = {dir + "/good.yaml"};
+  const CompareResult one = runComparison(o);
+  EXPECT_EQ(shellStatus("/bin/sh '" + one.jobs_txt + "'"), 5);
+  EXPECT_EQ(readAll(dir + "/out/runs/dataset__good.failed"), "hvio eval exited with 5\n");
+}
+
+TEST(CompareScaleOut, CollectSaysWhatIsMissingAndResumeRunsOnlyThat) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.configs.clear();
+  for (const std::string name : {"a", "b", "c", "d"}) {
+    o.configs.push_back(dir + "/" + name + ".yaml");
+    std::ofstream(o.configs.back()) << "base: x.yaml\n";
+  }
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  const CompareResult first = runComparison(o);
+  ASSERT_EQ(first.failed, 0u);
+  const std::string csv = readAll(first.compare_csv);
+  const std::string runs = dir + "/out/runs/dataset__";
+  fs::remove_all(runs + "b");  // never ran
+  // c's job killed with its shell (by Slurm's time limit, say) while `hvio run` wrote its output.
+  std::ifstream jobs(first.jobs_txt);
+  std::string line;
+  for (int i = 0; i < 3; ++i) std::getline(jobs, line);
+  std::ofstream(dir + "/job.sh") << line << '\n';
+  EXPECT_NE(shellStatus("KILL_PARENT=1 /bin/sh '" + dir + "/job.sh'"), 0);
+  fs::create_directories(runs + "c.partial-x1Yz9Q");
+  fs::remove_all(runs + "d");  // the shell saw `hvio run` killed
+  std::ofstream(runs + "d.failed") << "hvio run exited with 137\n";
+  fs::remove(dir + "/calls.txt");
+
+  CollectOptions c;
+  c.out_dir = dir + "/out";
+  const CompareResult collected = collectComparison(c);
+  EXPECT_EQ(collected.failed, 3u);
+  EXPECT_EQ(collected.rows[1].failure, "not run");
+  EXPECT_EQ(collected.rows[2].failure, "started and did not finish (killed?)");
+  EXPECT_EQ(collected.rows[3].failure, "hvio run exited with 137 (killed by signal 9, Killed)");
+  const std::string md = readAll(collected.compare_md);
+  EXPECT_NE(md.find("- dataset / b: not run"), std::string::npos) << md;
+  EXPECT_FALSE(fs::exists(dir + "/calls.txt"));
+
+  c.resume = true;
+  c.jobs = 2;
+  const CompareResult resumed = collectComparison(c);
+  EXPECT_EQ(resumed.failed, 0u);
+  EXPECT_EQ(lines(dir + "/calls.txt"), 3u);  // b, c and d; a was kept
+  EXPECT_EQ(readAll(dir + "/calls.txt").find("/a.yaml"), std::string::npos);
+  EXPECT_FALSE(fs::exists(runs + "c.partial-x1Yz9Q"));
+  EXPECT_FALSE(fs::exists(runs + "d.failed"));
+  EXPECT_EQ(readAll(resumed.compare_csv), csv);
+}
+
+TEST(CompareScaleOut, CollectingWhatIsNotAComparisonIsAnInputError) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
+  CollectOptions c;
+  c.out_dir = dir + "/missing";
+  EXPECT_THROW(collectComparison(c), InputError);
+  c.out_dir = dir;
+  try {
+    collectComparison(c);
+    ADD_FAILURE() << "a folder without plan.json collected";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "--collect");
+  }
+  const auto refused = [&](const std::string& plan, const std::string& field) {
+    std::ofstream(dir + "/plan.json") << plan;
+    try {
+      collectComparison(c);
+      ADD_FAILURE() << plan;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << plan;
+      EXPECT_EQ(e.file(), dir + "/plan.json");
+    }
+  };
+  refused("{\"runs\": []}\n", "hvio_compare_plan");
+  refused("{\"hvio_compare_plan\": 2}\n", "hvio_compare_plan");
+  const std::string head =
+      "{\"hvio_compare_plan\": 1, \"out_dir\": \"o\", \"executable\": \"h\", "
+      "\"log_flag\": \"\",\n\"eval\": {\"frame\": \"enu\", \"align\": \"posyaw\", "
+      "\"max_gap_s\": 0.25, \"plots\": false},\n";
+  refused(head + "\"runs\": 3}\n", "runs");
+  refused(head + "\"runs\": [{\"dataset\": \"d\"}]}\n", "config");
+  c.jobs = 0;
+  EXPECT_THROW(collectComparison(c), InputError);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "eval/fixture.h"
+#include "eval/report.h"
 #include "mutate.h"
 #include "test_utils.h"
 
@@ -474,6 +475,62 @@ TEST(EvaluateOutput, ThePreviousEvalFolderIsReplacedAsAWholeNeverMixed) {
   EXPECT_NEAR(lastErrorsRow(second.errors_csv)[11], -0.01 * (29.5 - test::kWindowEndS),
               kInterpTolM);
   EXPECT_FALSE(hvio::test::hasSiblingLeftovers(second.out_dir));
+}
+
+// hvio compare --collect reads the rows back from metrics.json: every metric as evaluated, exactly.
+TEST(EvaluateOutput, MetricsJsonReadsBackExactly) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
+  EvalOptions o = datasetOptions(dir);
+  o.frame = EvalFrame::kNed;
+  o.align = AlignMethod::kSe3;
+  const EvalResult r = evaluateRun(o);
+  const Metrics& m = r.metrics;
+  const Metrics back = readMetricsJson(r.metrics_json);
+  EXPECT_EQ(back.frame, EvalFrame::kNed);
+  EXPECT_EQ(back.align, AlignMethod::kSe3);
+  ASSERT_TRUE(m.init_window && back.init_window && m.init_window->translation_m);
+  EXPECT_EQ(back.init_window->translation_m->x, m.init_window->translation_m->x);
+  EXPECT_EQ(back.init_window->translation_m->norm, m.init_window->translation_m->norm);
+  EXPECT_EQ(back.init_window->euler_deg.has_value(), m.init_window->euler_deg.has_value());
+  EXPECT_EQ(back.init_window->samples, m.init_window->samples);
+  EXPECT_EQ(back.long_term.ate_m.norm, m.long_term.ate_m.norm);
+  EXPECT_EQ(back.long_term.ate_m.z, m.long_term.ate_m.z);
+  EXPECT_EQ(back.long_term.max_abs_error_m, m.long_term.max_abs_error_m);
+  EXPECT_EQ(back.long_term.drift_percent, m.long_term.drift_percent);
+  EXPECT_EQ(back.long_term.distance_source, m.long_term.distance_source);
+  ASSERT_EQ(back.long_term.rpe.size(), m.long_term.rpe.size());
+  ASSERT_FALSE(m.long_term.rpe.empty());
+  EXPECT_EQ(back.long_term.rpe.back().trans_rmse_m, m.long_term.rpe.back().trans_rmse_m);
+  EXPECT_EQ(back.long_term.rpe.back().pairs, m.long_term.rpe.back().pairs);
+  EXPECT_EQ(back.initialized, m.initialized);
+  EXPECT_EQ(back.init_time_s, m.init_time_s);
+  EXPECT_EQ(back.init_method, m.init_method);
+  EXPECT_EQ(back.real_time_factor, m.real_time_factor);
+
+  // A damaged file is an InputError naming the field.
+  const std::string text = hvio::test::readText(r.metrics_json);
+  const auto replaceOnce = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    std::ofstream(r.metrics_json) << t;
+  };
+  replaceOnce("\"ate_rmse_m\"", "\"ate_rmse\"");
+  try {
+    readMetricsJson(r.metrics_json);
+    ADD_FAILURE() << "metrics.json without ate_rmse_m read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "ate_rmse_m");
+    EXPECT_EQ(e.file(), r.metrics_json);
+  }
+  replaceOnce("\"frame\": \"ned\"", "\"frame\": \"up\"");
+  try {
+    readMetricsJson(r.metrics_json);
+    ADD_FAILURE() << "frame 'up' read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "frame");
+    EXPECT_GT(e.line(), 0);
+  }
 }
 
 TEST(EvaluateOutput, AFailingEvaluationLeavesThePreviousEvalFolderUntouched) {
