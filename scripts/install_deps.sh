@@ -9,6 +9,16 @@ packages=(
   python3 python3-matplotlib python3-numpy
 )
 
+# --scale-out: also what scripts/test_scale_out.sh needs (a one-node Slurm cluster, GNU parallel).
+case "${1:-}" in
+  "") ;;
+  --scale-out) packages+=(slurm-wlm munge parallel) ;;
+  *)
+    echo "install_deps.sh: unknown argument '$1' (usage: install_deps.sh [--scale-out])" >&2
+    exit 2
+    ;;
+esac
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
