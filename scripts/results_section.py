@@ -4,7 +4,7 @@
 A section of docs/results.md made by a comparison sits between the lines
   <!-- begin: KEY -->  and  <!-- end: KEY -->
 (KEY names the command, e.g. `compare.sh --short`). Its content is that comparison's compare.md
-without the title, its headings one level down.
+(or another script's markdown report) without the title, its headings one level down.
 
   results_section.py update KEY COMPARE_MD RESULTS_MD   replace the section with COMPARE_MD
   results_section.py check KEY COMPARE_MD RESULTS_MD   exit 1 if they differ in anything but the
@@ -25,8 +25,8 @@ def fail(message, code=2):
 
 def section_text(compare_md):
     lines = open(compare_md, encoding="utf-8").read().splitlines()
-    if not lines or lines[0] != "# Comparison":
-        fail(f"{compare_md}:1: not a compare.md (no '# Comparison' title)")
+    if not lines or not lines[0].startswith("# "):
+        fail(f"{compare_md}:1: not a compare.md or report (no '# ' title)")
     out = ["#" + line if line.startswith("## ") else line for line in lines[1:]]
     while out and not out[0].strip():
         out.pop(0)
