@@ -19,8 +19,8 @@ namespace {
 void report(const eval::CompareResult& result) {
   std::ifstream table(result.compare_md);
   std::cout << table.rdbuf() << "\ncompare: " << result.compare_md << "\n         "
-            << result.compare_csv << '\n';
-  for (const std::string& png : result.plots.pngs) std::cout << "plot: " << png << '\n';
+            << result.compare_csv << "\n         " << result.compare_tex << '\n';
+  for (const std::string& file : result.plots.files) std::cout << "plot: " << file << '\n';
   if (result.failed > 0) {
     throw std::runtime_error(std::to_string(result.failed) + " of " +
                              std::to_string(result.rows.size()) +
@@ -70,6 +70,9 @@ void addCompareCommand(CLI::App& app) {
                   "executable that provides `run` (default: this hvio)")
       ->group("");  // for tests and for comparing against another build
   addEvalFlags(cmd, &options->eval);
+  cmd->add_option("--caption", options->tex.caption, "compare.tex's caption (LaTeX)");
+  cmd->add_option("--label", options->tex.label, "compare.tex's label")
+      ->default_val(options->tex.label);
   cmd->add_flag("--plan-only", options->plan_only,
                 "write OUT/plan.json and OUT/jobs.txt (a shell command per run) and run nothing");
   auto collect = std::make_shared<eval::CollectOptions>();
@@ -94,6 +97,7 @@ void addCompareCommand(CLI::App& app) {
       }
     }
     collect->jobs = options->jobs;
+    collect->tex = options->tex;
     collect->plot = options->eval.plot;
     report(eval::collectComparison(*collect));
   });

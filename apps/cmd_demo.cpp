@@ -66,7 +66,7 @@ void runDemo(const DemoOptions& options) {
   for (const auto& row : result.rows) {
     if (!row.eval_dir.empty()) std::cout << "  eval      " << row.eval_dir << "\n";
   }
-  for (const std::string& png : result.plots.pngs) std::cout << "  plot      " << png << "\n";
+  for (const std::string& file : result.plots.files) std::cout << "  plot      " << file << "\n";
   if (result.failed > 0) {
     throw std::runtime_error(std::to_string(result.failed) + " demo run(s) failed");
   }

@@ -41,7 +41,7 @@ void addEvalCommand(CLI::App& app) {
     std::ifstream table(result.table_md);
     std::cout << table.rdbuf() << "\nmetrics: " << result.metrics_json
               << "\nerrors: " << result.errors_csv << '\n';
-    for (const std::string& png : result.plots.pngs) std::cout << "plot: " << png << '\n';
+    for (const std::string& file : result.plots.files) std::cout << "plot: " << file << '\n';
   });
 }
 

@@ -32,7 +32,12 @@ inline void addEvalFlags(CLI::App* cmd, eval::EvalOptions* options) {
       ->default_val(options->params.max_gap_s);
   cmd->add_flag(
       "--no-plots", [options](int64_t) { options->plots = false; },
-      "skip the PNG plots (eval/plot.py)");
+      "skip the plots (eval/plot.py)");
+  cmd->add_option("--plot-format", options->plot.formats,
+                  "figure formats, comma-separated: png, pdf, svg (default png)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(eval::plotFormats()))
+      ->type_name("png,pdf,svg");
 }
 
 }  // namespace hvio::app

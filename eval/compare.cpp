@@ -136,37 +136,49 @@ std::string pValue(const std::optional<double>& p) {
   return *p < 0.001 ? std::string("< 0.001") : fmt::format("{:.3f}", *p);
 }
 
-// One line per config over all datasets: how often it ran and initialized, the median of each
-// metric, and against the first config on the datasets where both have an ATE: the median change
-// with its bootstrap 95 % interval, on how many it was lower and the Wilcoxon signed-rank p of the
-// paired ATE differences (eval/significance.h). With several seeds of a scenario this says
-// whether a difference is systematic or one dataset's luck.
-void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
-                  const std::map<std::string, const CompareRow*>& base, const std::string& first) {
+// The configs in first-seen order.
+std::vector<std::string> configNames(const std::vector<CompareRow>& rows) {
   std::vector<std::string> configs;
   for (const CompareRow& r : rows) {
     if (std::find(configs.begin(), configs.end(), r.config) == configs.end()) {
       configs.push_back(r.config);
     }
   }
-  out << "\n## Summary over datasets (medians)\n\n";
-  writeMdHeader(
-      out, {"config", "runs ok", "initialized"},
-      {"ATE change vs " + first, "ATE change 95 % CI", "ATE lower than " + first, "Wilcoxon p"},
-      true);
+  return configs;
+}
+
+// One config over all datasets: how often it ran and initialized, the median of each metric, and
+// against the first config on the datasets where both have an ATE: the median change with its
+// bootstrap 95 % interval, on how many it was lower and the Wilcoxon signed-rank p of the paired
+// ATE differences (eval/significance.h). With several seeds of a scenario this says whether a
+// difference is systematic or one dataset's luck.
+struct ConfigSummary {
+  std::string config;
+  size_t runs = 0, ok = 0, initialized = 0, lower = 0, paired = 0;
+  std::vector<std::optional<double>> medians;  // per column
+  std::optional<double> median_change_percent;
+  std::optional<Interval> change_interval;
+  std::optional<double> wilcoxon_p;
+};
+
+std::vector<ConfigSummary> summarize(const std::vector<CompareRow>& rows,
+                                     const std::map<std::string, const CompareRow*>& base,
+                                     const std::string& first) {
   const auto medianOf = [](const std::vector<double>& v) {
     return v.empty() ? std::optional<double>() : std::optional<double>(median(v));
   };
-  for (const std::string& config : configs) {
-    size_t runs = 0, ok = 0, initialized_runs = 0, lower = 0;
+  std::vector<ConfigSummary> summaries;
+  for (const std::string& config : configNames(rows)) {
+    ConfigSummary s;
+    s.config = config;
     std::vector<std::vector<double>> values(columns().size());
     std::vector<double> change_percent, difference_m;
     for (const CompareRow& r : rows) {
       if (r.config != config) continue;
-      ++runs;
+      ++s.runs;
       if (!r.metrics) continue;
-      ++ok;
-      if (r.metrics->initialized.value_or(false)) ++initialized_runs;
+      ++s.ok;
+      if (r.metrics->initialized.value_or(false)) ++s.initialized;
       const CompareValues v = compareValues(r.metrics);
       for (size_t c = 0; c < columns().size(); ++c) {
         if (v.*columns()[c].value) values[c].push_back(*(v.*columns()[c].value));
@@ -178,19 +190,35 @@ void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
       if (!change) continue;
       change_percent.push_back(*change);
       difference_m.push_back(*v.ate_rmse_m - *b);
-      if (*v.ate_rmse_m < *b) ++lower;
+      if (*v.ate_rmse_m < *b) ++s.lower;
     }
-    out << "| " << config << " | " << ok << '/' << runs << " | " << initialized_runs << '/' << runs
-        << " |";
-    for (const std::vector<double>& v : values) out << ' ' << number(medianOf(v), 3, "n/a") << " |";
-    if (config == first) {
+    for (const std::vector<double>& v : values) s.medians.push_back(medianOf(v));
+    s.paired = change_percent.size();
+    s.median_change_percent = medianOf(change_percent);
+    s.change_interval = bootstrapMedianInterval(change_percent);
+    s.wilcoxon_p = wilcoxonSignedRankP(difference_m);
+    summaries.push_back(std::move(s));
+  }
+  return summaries;
+}
+
+void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
+                  const std::map<std::string, const CompareRow*>& base, const std::string& first) {
+  out << "\n## Summary over datasets (medians)\n\n";
+  writeMdHeader(
+      out, {"config", "runs ok", "initialized"},
+      {"ATE change vs " + first, "ATE change 95 % CI", "ATE lower than " + first, "Wilcoxon p"},
+      true);
+  for (const ConfigSummary& s : summarize(rows, base, first)) {
+    out << "| " << s.config << " | " << s.ok << '/' << s.runs << " | " << s.initialized << '/'
+        << s.runs << " |";
+    for (const auto& m : s.medians) out << ' ' << number(m, 3, "n/a") << " |";
+    if (s.config == first) {
       out << "  |  |  |  |\n";
       continue;
     }
-    out << ' ' << percent(medianOf(change_percent)) << " | "
-        << interval(bootstrapMedianInterval(change_percent)) << " | "
-        << fmt::format("{}/{}", lower, change_percent.size()) << " | "
-        << pValue(wilcoxonSignedRankP(difference_m)) << " |\n";
+    out << ' ' << percent(s.median_change_percent) << " | " << interval(s.change_interval) << " | "
+        << fmt::format("{}/{}", s.lower, s.paired) << " | " << pValue(s.wilcoxon_p) << " |\n";
   }
 }
 
@@ -223,6 +251,177 @@ void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
     any_failed = true;
     out << "- " << r.dataset << " / " << r.config << ": " << r.failure << '\n';
   }
+}
+
+// LaTeX text: the characters LaTeX treats specially, escaped.
+std::string texEscape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '\\':
+        out += "\\textbackslash{}";
+        break;
+      case '~':
+        out += "\\textasciitilde{}";
+        break;
+      case '^':
+        out += "\\textasciicircum{}";
+        break;
+      case '&':
+      case '%':
+      case '$':
+      case '#':
+      case '_':
+      case '{':
+      case '}':
+        out += '\\';
+        out += c;
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// The paper's Table 2 columns: init-window RMSE x, y, z, long-term ATE and drift.
+constexpr size_t kTexColumns = 5;
+constexpr int kTexDecimals[kTexColumns] = {3, 3, 3, 3, 2};
+
+std::string texNumber(const std::optional<double>& v, int decimals, bool bold) {
+  if (!v) return "--";
+  const std::string text = fmt::format("{:.{}f}", *v, decimals);
+  return bold ? "\\textbf{" + text + "}" : text;
+}
+
+std::string texPercent(const std::optional<double>& v) {
+  return v ? fmt::format("${:+.1f}$", *v) : std::string("--");
+}
+
+// The values of one table line, one group of kTexColumns per config (null: no value), written
+// with the smallest of each column across the configs in bold (ties all bold, at the printed
+// precision).
+void writeTexValues(std::ostream& out,
+                    const std::vector<std::vector<std::optional<double>>>& groups) {
+  std::vector<std::optional<double>> best(kTexColumns);
+  for (const auto& g : groups) {
+    for (size_t c = 0; c < kTexColumns; ++c) {
+      if (!g[c]) continue;
+      const double rounded = std::stod(fmt::format("{:.{}f}", *g[c], kTexDecimals[c]));
+      if (!best[c] || rounded < *best[c]) best[c] = rounded;
+    }
+  }
+  for (const auto& g : groups) {
+    for (size_t c = 0; c < kTexColumns; ++c) {
+      const bool is_best =
+          g[c] && std::stod(fmt::format("{:.{}f}", *g[c], kTexDecimals[c])) == *best[c];
+      out << " & " << texNumber(g[c], kTexDecimals[c], is_best && groups.size() > 1);
+    }
+  }
+  out << " \\\\\n";
+}
+
+std::vector<std::optional<double>> texGroup(const CompareValues& v) {
+  return {v.init_rmse_x_m, v.init_rmse_y_m, v.init_rmse_z_m, v.ate_rmse_m, v.drift_percent};
+}
+
+// compare.tex: a booktabs table in the layout of the paper's Table 2 (a row per dataset, a column
+// group per config), each dataset followed by the change against the first config, then the
+// medians and the significance of the ATE change over the datasets.
+void writeTex(std::ostream& out, const std::vector<CompareRow>& rows, const TexOptions& tex) {
+  const auto base = baselines(rows);
+  const std::vector<std::string> configs = configNames(rows);
+  const std::string first = configs.empty() ? "" : configs.front();
+  std::vector<std::string> datasets;
+  for (const CompareRow& r : rows) {
+    if (std::find(datasets.begin(), datasets.end(), r.dataset) == datasets.end()) {
+      datasets.push_back(r.dataset);
+    }
+  }
+  const auto rowOf = [&](const std::string& dataset, const std::string& config) {
+    const auto it = std::find_if(rows.begin(), rows.end(), [&](const CompareRow& r) {
+      return r.dataset == dataset && r.config == config;
+    });
+    return it == rows.end() ? nullptr : &*it;
+  };
+  const size_t n = configs.size();
+  out << "% Written by hvio compare. Needs \\usepackage{booktabs} and \\usepackage{graphicx}.\n"
+      << "% Bold: the smallest value of each column among the configs. Changes in % against "
+      << texEscape(first) << ", negative: smaller error.\n"
+      << "\\begin{table*}[t]\n\\centering\n\\caption{" << tex.caption << "}\n\\label{" << tex.label
+      << "}\n\\resizebox{\\textwidth}{!}{%\n\\begin{tabular}{l";
+  for (size_t k = 0; k < n; ++k) out << (k ? "@{\\quad}" : "") << "rrrrr";
+  out << "}\n\\toprule\n";
+  for (const std::string& c : configs) out << " & \\multicolumn{5}{c}{" << texEscape(c) << "}";
+  out << " \\\\\n";
+  for (size_t k = 0; k < n; ++k) {
+    out << "\\cmidrule(lr){" << 2 + 5 * k << '-' << 6 + 5 * k << "}";
+  }
+  out << "\n";
+  for (size_t k = 0; k < n; ++k) out << " & \\multicolumn{3}{c}{init RMSE [m]} & ATE & drift";
+  out << " \\\\\nDataset";
+  for (size_t k = 0; k < n; ++k) out << " & $x$ & $y$ & $z$ & [m] & [\\%]";
+  out << " \\\\\n\\midrule\n";
+  for (const std::string& d : datasets) {
+    std::vector<std::vector<std::optional<double>>> groups;
+    for (const std::string& c : configs) {
+      const CompareRow* r = rowOf(d, c);
+      groups.push_back(texGroup(compareValues(r ? r->metrics : std::nullopt)));
+    }
+    out << texEscape(d);
+    writeTexValues(out, groups);
+    if (n < 2) continue;
+    out << "\\quad\\textit{change [\\%]}";
+    const auto it = base.find(d);
+    for (const std::string& c : configs) {
+      const CompareRow* r = rowOf(d, c);
+      for (size_t col = 0; col < kTexColumns; ++col) {
+        if (c == first || !r) {
+          out << " & ";
+          continue;
+        }
+        out << " & " << texPercent(changes(*r, it == base.end() ? nullptr : it->second)[col]);
+      }
+    }
+    out << " \\\\\n";
+  }
+  if (datasets.size() > 1) {
+    const std::vector<ConfigSummary> summaries = summarize(rows, base, first);
+    std::vector<std::vector<std::optional<double>>> medians;
+    for (const ConfigSummary& s : summaries) {
+      medians.push_back({s.medians[0], s.medians[1], s.medians[2], s.medians[3], s.medians[4]});
+    }
+    out << "\\midrule\nMedian";
+    writeTexValues(out, medians);
+    if (n > 1) {
+      out << "ATE change [\\%], 95\\,\\% CI";
+      for (const ConfigSummary& s : summaries) {
+        out << " & \\multicolumn{5}{c}{";
+        if (s.config != first) {
+          out << texPercent(s.median_change_percent);
+          if (s.change_interval) {
+            out << fmt::format(" [${:+.1f}$, ${:+.1f}$]", s.change_interval->low,
+                               s.change_interval->high);
+          }
+        }
+        out << "}";
+      }
+      out << " \\\\\nATE lower, Wilcoxon $p$";
+      for (const ConfigSummary& s : summaries) {
+        out << " & \\multicolumn{5}{c}{";
+        if (s.config != first) {
+          out << s.lower << " of " << s.paired;
+          if (s.wilcoxon_p) {
+            out << (*s.wilcoxon_p < 0.001 ? std::string(", $p < 0.001$")
+                                          : fmt::format(", $p = {:.3f}$", *s.wilcoxon_p));
+          }
+        }
+        out << "}";
+      }
+      out << " \\\\\n";
+    }
+  }
+  out << "\\bottomrule\n\\end{tabular}}\n\\end{table*}\n";
 }
 
 void writeCsv(std::ostream& out, const std::vector<CompareRow>& rows) {
@@ -341,20 +540,21 @@ void executeRuns(const ComparePlan& plan, const std::vector<size_t>& which, int 
 }
 
 // The rows of every planned run from disk, the tables and the plots.
-CompareResult tabulate(const ComparePlan& plan, const PlotOptions& plot) {
+CompareResult tabulate(const ComparePlan& plan, const TexOptions& tex) {
   CompareResult result;
   for (const PlannedRun& run : plan.runs) {
     result.rows.push_back(collectRow(run));
     if (!result.rows.back().metrics) ++result.failed;
   }
   const fs::path out(plan.out_dir);
-  writeComparison(result.rows, plan.out_dir);
+  writeComparison(result.rows, plan.out_dir, tex);
+  result.compare_tex = (out / "compare.tex").string();
   result.compare_md = (out / "compare.md").string();
   result.compare_csv = (out / "compare.csv").string();
   result.plan_json = (out / "plan.json").string();
   result.jobs_txt = (out / "jobs.txt").string();
   if (plan.eval.plots && result.failed < result.rows.size()) {
-    result.plots = plotComparison(plot, plan.out_dir);
+    result.plots = plotComparison(plan.eval.plot, plan.out_dir);
   }
   return result;
 }
@@ -403,7 +603,8 @@ std::optional<double> relativeChangePercent(const std::optional<double>& base,
   return 100.0 * (*value - *base) / *base;
 }
 
-void writeComparison(const std::vector<CompareRow>& rows, const std::string& out_dir) {
+void writeComparison(const std::vector<CompareRow>& rows, const std::string& out_dir,
+                     const TexOptions& tex) {
   std::vector<CompareRow> sorted = rows;
   // Group by dataset in first-seen order, keeping the config order within each dataset.
   std::vector<std::string> order;
@@ -419,6 +620,8 @@ void writeComparison(const std::vector<CompareRow>& rows, const std::string& out
                       [&](std::ostream& out) { writeCsv(out, sorted); });
   writeFileAtomically((dir / "compare.md").string(),
                       [&](std::ostream& out) { writeMd(out, sorted); });
+  writeFileAtomically((dir / "compare.tex").string(),
+                      [&](std::ostream& out) { writeTex(out, sorted, tex); });
 }
 
 CompareResult runComparison(const CompareOptions& options) {
@@ -426,6 +629,7 @@ CompareResult runComparison(const CompareOptions& options) {
     throw InputError("--dataset", 0, "--dataset", "at least one needed");
   if (options.configs.empty()) throw InputError("--config", 0, "--config", "at least one needed");
   if (options.out_dir.empty()) throw InputError("--out", 0, "--out", "required");
+  if (options.eval.plots) checkPlotFormats(options.eval.plot.formats);
   if (options.jobs < 1) {
     throw InputError("--jobs", 0, "--jobs",
                      "must be at least 1, not " + std::to_string(options.jobs));
@@ -482,7 +686,7 @@ CompareResult runComparison(const CompareOptions& options) {
   std::vector<size_t> all(plan.runs.size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
   executeRuns(plan, all, options.jobs);
-  return tabulate(plan, options.eval.plot);
+  return tabulate(plan, options.tex);
 }
 
 CompareResult collectComparison(const CollectOptions& options) {
@@ -493,7 +697,10 @@ CompareResult collectComparison(const CollectOptions& options) {
   if (!fs::is_directory(options.out_dir)) {
     throw InputError(options.out_dir, 0, "--collect", "folder does not exist");
   }
-  const ComparePlan plan = readPlan(options.out_dir);
+  ComparePlan plan = readPlan(options.out_dir);
+  // The plan's formats, drawn by this hvio's interpreter and script.
+  plan.eval.plot.python = options.plot.python;
+  plan.eval.plot.script = options.plot.script;
   if (options.resume) {
     std::vector<size_t> missing;
     for (size_t i = 0; i < plan.runs.size(); ++i) {
@@ -502,7 +709,7 @@ CompareResult collectComparison(const CollectOptions& options) {
     spdlog::info("resume: {} of {} runs to do", missing.size(), plan.runs.size());
     executeRuns(plan, missing, options.jobs);
   }
-  return tabulate(plan, options.plot);
+  return tabulate(plan, options.tex);
 }
 
 }  // namespace hvio::eval

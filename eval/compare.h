@@ -35,9 +35,19 @@ CompareValues compareValues(const std::optional<Metrics>& metrics);
 std::optional<double> relativeChangePercent(const std::optional<double>& base,
                                             const std::optional<double>& value);
 
-// Writes out_dir/compare.md and out_dir/compare.csv (atomically). Rows are grouped by dataset;
-// each row's change is against the row of the same dataset whose config is rows' first config.
-void writeComparison(const std::vector<CompareRow>& rows, const std::string& out_dir);
+// compare.tex's caption and label (LaTeX, written as given).
+struct TexOptions {
+  std::string caption =
+      "Init-window RMSE, long-term ATE and drift per dataset and config, and the change against "
+      "the first config.";
+  std::string label = "tab:compare";
+};
+
+// Writes out_dir/compare.md, compare.csv and compare.tex (each atomically). Rows are grouped by
+// dataset; each row's change is against the row of the same dataset whose config is rows' first
+// config.
+void writeComparison(const std::vector<CompareRow>& rows, const std::string& out_dir,
+                     const TexOptions& tex = {});
 
 struct CompareOptions {
   std::vector<std::string> datasets;
@@ -54,6 +64,7 @@ struct CompareOptions {
   int jobs = 1;      // runs at once, each its own child process (with its evaluation); at least 1
   EvalOptions eval;  // frame, align, params, plots; its dataset/run/out fields are set per run
   bool plan_only = false;  // write OUT/plan.json and OUT/jobs.txt, run nothing
+  TexOptions tex;
 };
 
 struct CompareResult {
@@ -62,6 +73,7 @@ struct CompareResult {
   size_t planned = 0;  // runs in the plan, for --plan-only
   std::string compare_md;
   std::string compare_csv;
+  std::string compare_tex;
   std::string plan_json;
   std::string jobs_txt;
   PlotResult plots;
@@ -83,7 +95,8 @@ struct CollectOptions {
   std::string out_dir;  // a compare output: holds plan.json
   bool resume = false;  // first run again every run that has no evaluation
   int jobs = 1;         // runs at once for resume
-  PlotOptions plot;
+  PlotOptions plot;     // the interpreter and script; the formats are the plan's
+  TexOptions tex;
 };
 
 // `hvio compare --collect OUT [--resume]`: the tables (and plots, if planned) of whatever runs

@@ -49,7 +49,11 @@ std::vector<std::string> evalArgv(const ComparePlan& plan, const PlannedRun& run
   argv.insert(argv.end(), {"eval", "--dataset", run.dataset_dir, "--run", run.run_dir, "--frame",
                            toString(plan.eval.frame), "--align", toString(plan.eval.align),
                            "--max-gap", fmt::format("{}", plan.eval.params.max_gap_s)});
-  if (!plan.eval.plots) argv.push_back("--no-plots");
+  if (plan.eval.plots) {
+    argv.insert(argv.end(), {"--plot-format", formatList(plan.eval.plot.formats)});
+  } else {
+    argv.push_back("--no-plots");
+  }
   return argv;
 }
 
@@ -126,6 +130,9 @@ void writePlan(const ComparePlan& plan) {
   eval["align"] = toString(plan.eval.align);
   eval["max_gap_s"] = plan.eval.params.max_gap_s;
   eval["plots"] = plan.eval.plots;
+  Json& formats = eval["plot_formats"];
+  formats = Json::array();
+  for (const std::string& f : plan.eval.plot.formats) formats.push(f);
   Json& runs = root["runs"];
   runs = Json::array();
   for (const PlannedRun& r : plan.runs) {
@@ -173,6 +180,7 @@ ComparePlan readPlan(const std::string& out_dir) {
   plan.eval.align = readAlign(eval, path);
   plan.eval.params.max_gap_s = yamlDouble(requireKey(eval, "max_gap_s", path), "max_gap_s", path);
   plan.eval.plots = yamlBool(requireKey(eval, "plots", path), "plots", path);
+  plan.eval.plot.formats = strings(eval, "plot_formats", path);
   const YAML::Node runs = requireKey(root, "runs", path);
   if (!runs.IsSequence()) throw InputError(path, yamlLine(runs), "runs", "is not an array");
   for (const YAML::Node& r : runs) {

@@ -525,6 +525,7 @@ TimeWindow parseTimeWindow(const std::string& text, const std::string& field) {
 }
 
 EvalResult evaluateRun(const EvalOptions& options) {
+  if (options.plots) checkPlotFormats(options.plot.formats);
   const bool file_mode = !options.reference_file.empty() || !options.estimate_file.empty();
   if (file_mode && (options.reference_file.empty() || options.estimate_file.empty())) {
     throw InputError(options.reference_file.empty() ? "--reference" : "--estimate", 0, "",
@@ -590,7 +591,7 @@ EvalResult evaluateRun(const EvalOptions& options) {
         plotEvaluation(options.plot, staged.path(), in.run ? in.run->path : std::string());
   }
   staged.commit();
-  for (std::string& png : result.plots.pngs) png = (out / fs::path(png).filename()).string();
+  for (std::string& file : result.plots.files) file = (out / fs::path(file).filename()).string();
   spdlog::info("wrote {}, {}, {}", result.metrics_json, result.errors_csv, result.table_md);
   return result;
 }

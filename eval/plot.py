@@ -1,8 +1,13 @@
 #!/usr/bin/python3
-"""PNG plots of hvio's evaluation outputs (run with Debian's /usr/bin/python3, which has matplotlib).
+"""Plots of hvio's evaluation outputs (run with Debian's /usr/bin/python3, which has matplotlib).
 
-  plot.py eval OUT_DIR [--run-json RUN_JSON]   # from OUT_DIR/errors.csv and OUT_DIR/metrics.json
-  plot.py compare OUT_DIR                      # from OUT_DIR/compare.csv and each row's eval dir
+  plot.py eval OUT_DIR [--run-json RUN_JSON] [--formats png,pdf,svg]   # errors.csv, metrics.json
+  plot.py compare OUT_DIR [--formats png,pdf,svg]       # compare.csv and each row's eval folder
+
+Each figure is written in every format asked for (default png), drawn for a one-column figure of a
+paper (3.5 in wide, 7 pt text; the init-window grid spans two columns, 7.16 in), in the Okabe-Ito
+colour-blind-safe palette. In a comparison each config keeps its colour in every figure: its
+place among the configs of compare.csv, failed runs included.
 
 Figures follow the paper: error vs time with dashed RMSE lines (Fig. 5, 8, 10), box plots of the
 init-window errors per method (Fig. 6), histogram of the homography indicator (Fig. 9); and the
@@ -22,7 +27,28 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 AXES = {"enu": ("east", "north", "up"), "ned": ("north", "east", "down")}
-COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
+# Okabe & Ito (2008): blue, vermillion, bluish green, orange, reddish purple, sky blue, yellow.
+COLORS = ["#0072B2", "#D55E00", "#009E73", "#E69F00", "#CC79A7", "#56B4E9", "#F0E442"]
+ONE_COLUMN_IN = 3.5
+TWO_COLUMN_IN = 7.16
+FORMATS = ("png", "pdf", "svg")
+matplotlib.rcParams.update({
+    "font.family": "DejaVu Sans",
+    "font.size": 7,
+    "axes.titlesize": 7,
+    "axes.labelsize": 7,
+    "xtick.labelsize": 6,
+    "ytick.labelsize": 6,
+    "legend.fontsize": 5.5,
+    "figure.titlesize": 8,
+    "lines.linewidth": 0.8,
+    "axes.linewidth": 0.5,
+    "grid.linewidth": 0.4,
+    "savefig.dpi": 200,
+    "pdf.fonttype": 42,  # TrueType in PDF, as journals ask, not Type 3
+    "svg.fonttype": "none",  # text stays text in SVG
+    "svg.hashsalt": "hvio",  # the same figure, the same file
+})
 GROUPS = [  # (title, errors.csv columns, metrics.json init_window key, metrics sub-keys, unit)
     ("translation", ["e_x", "e_y", "e_z"], "rmse_translation_m", ["x", "y", "z"], "m"),
     ("velocity", ["e_vx", "e_vy", "e_vz"], "rmse_velocity_mps", ["x", "y", "z"], "m/s"),
@@ -40,11 +66,15 @@ def read_errors(path):
     return {name: data[:, i] for i, name in enumerate(names)}
 
 
-def save(fig, path):
+def save(fig, path, formats):
+    """Writes the figure as path (its .png name) in each of formats."""
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    stem = os.path.splitext(path)[0]
+    for fmt in formats:
+        metadata = {"Date": None} if fmt in ("pdf", "svg") else {}
+        fig.savefig("%s.%s" % (stem, fmt), metadata=metadata)
+        print("wrote", "%s.%s" % (stem, fmt))
     plt.close(fig)
-    print("wrote", path)
 
 
 def label(frame, i):
@@ -63,10 +93,10 @@ def reference_label(metrics):
     return "reference (RTK)" if "rtk0" in source else "reference"
 
 
-def plot_trajectory(out_dir, e, metrics):
+def plot_trajectory(out_dir, e, metrics, formats):
     frame = metrics["frame"]
     ref_label = reference_label(metrics)
-    fig, ax = plt.subplots(figsize=(6, 6))
+    fig, ax = plt.subplots(figsize=(ONE_COLUMN_IN, ONE_COLUMN_IN))
     ax.plot(e["p_ref_x"], e["p_ref_y"], "k-", lw=1.5, label=ref_label)
     ax.plot(e["p_est_x"], e["p_est_y"], "-", color=COLORS[0], lw=1.2,
             label="estimate (%s aligned)" % metrics["align"])
@@ -77,9 +107,9 @@ def plot_trajectory(out_dir, e, metrics):
     ax.grid(True, alpha=0.3)
     ax.legend()
     ax.set_title("Trajectory, top view")
-    save(fig, os.path.join(out_dir, "trajectory_top.png"))
+    save(fig, os.path.join(out_dir, "trajectory_top.png"), formats)
 
-    fig, axs = plt.subplots(1, 2, figsize=(10, 4.5))
+    fig, axs = plt.subplots(1, 2, figsize=(ONE_COLUMN_IN, 2.0))
     for ax, i in zip(axs, (0, 1)):
         c = "xyz"[i]
         ax.plot(e["p_ref_" + c], e["p_ref_z"], "k-", lw=1.5, label=ref_label)
@@ -91,14 +121,14 @@ def plot_trajectory(out_dir, e, metrics):
         ax.grid(True, alpha=0.3)
     axs[0].legend()
     fig.suptitle("Trajectory, side views")
-    save(fig, os.path.join(out_dir, "trajectory_side.png"))
+    save(fig, os.path.join(out_dir, "trajectory_side.png"), formats)
 
 
-def plot_position_errors(out_dir, e, metrics):
+def plot_position_errors(out_dir, e, metrics, formats):
     """Fig. 8/10: position error per axis over the run, dashed long-term RMSE."""
     frame = metrics["frame"]
     rmse = metrics["long_term"]["ate_rmse_m"]
-    fig, axs = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    fig, axs = plt.subplots(3, 1, figsize=(ONE_COLUMN_IN, 3.6), sharex=True)
     for i, ax in enumerate(axs):
         c = "xyz"[i]
         shade_init(ax, metrics)
@@ -107,13 +137,13 @@ def plot_position_errors(out_dir, e, metrics):
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_ylabel("e_%s [m] (%s)" % (c, AXES[frame][i]))
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper left", fontsize=8)
+        ax.legend(loc="upper left")
     axs[-1].set_xlabel("time from start [s]")
     fig.suptitle("Position error (%s, %s alignment)" % (frame.upper(), metrics["align"]))
-    save(fig, os.path.join(out_dir, "errors_position.png"))
+    save(fig, os.path.join(out_dir, "errors_position.png"), formats)
 
 
-def plot_init_errors(out_dir, e, metrics):
+def plot_init_errors(out_dir, e, metrics, formats):
     """Fig. 5: translation, velocity and Euler errors inside the init window, dashed RMSE."""
     window = metrics.get("init_window")
     if not window:
@@ -122,7 +152,7 @@ def plot_init_errors(out_dir, e, metrics):
     groups = [g for g in GROUPS if window.get(g[2])]
     if not inside.any() or not groups:
         return
-    fig, axs = plt.subplots(len(groups), 3, figsize=(12, 2.8 * len(groups)), squeeze=False)
+    fig, axs = plt.subplots(len(groups), 3, figsize=(TWO_COLUMN_IN, 1.6 * len(groups)), squeeze=False)
     t = e["t"][inside]
     for row, (title, cols, key, subkeys, unit) in enumerate(groups):
         for k in range(3):
@@ -131,31 +161,32 @@ def plot_init_errors(out_dir, e, metrics):
             ax.plot(t, e[cols[k]][inside], color=COLORS[0], lw=1.0)
             ax.axhline(r, color=COLORS[0], ls="--", lw=1.0, label="RMSE %.3g %s" % (r, unit))
             ax.axhline(0.0, color="k", lw=0.5)
-            ax.set_title("%s %s" % (title, subkeys[k]), fontsize=10)
+            ax.set_title("%s %s" % (title, subkeys[k]))
             ax.set_ylabel("[%s]" % unit)
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=8)
+            ax.legend()
     for ax in axs[-1]:
         ax.set_xlabel("time from start [s]")
     fig.suptitle("Errors in the init window %.2f..%.2f s" % (window["t_start"], window["t_end"]))
-    save(fig, os.path.join(out_dir, "errors_init_window.png"))
+    save(fig, os.path.join(out_dir, "errors_init_window.png"), formats)
 
 
-def plot_indicator(out_dir, run_json):
+def plot_indicator(out_dir, run_json, formats):
     """Fig. 9: per-feature homography reprojection indicator (paper eq. 21)."""
     values = indicator_values(run_json)
     if not values:
         return
-    fig, ax = plt.subplots(figsize=(7, 4))
-    ax.hist(values, bins=min(50, max(10, len(values) // 5)), color=COLORS[0], edgecolor="k")
+    fig, ax = plt.subplots(figsize=(ONE_COLUMN_IN, 2.3))
+    ax.hist(values, bins=min(50, max(10, len(values) // 5)), color=COLORS[0], edgecolor="k",
+            linewidth=0.3)
     ax.set_xlabel("homography indicator (eq. 21)")
     ax.set_ylabel("features")
     ax.set_title("Homography indicator at initialization (%d features)" % len(values))
     ax.grid(True, alpha=0.3)
-    save(fig, os.path.join(out_dir, "homography_indicator.png"))
+    save(fig, os.path.join(out_dir, "homography_indicator.png"), formats)
 
 
-def plot_pixel_deviation(out_dir, run_json):
+def plot_pixel_deviation(out_dir, run_json, formats):
     """The back end's weighting over the run: each solve's pixel deviations (type 1 and 2, median
     and 90th percentile) and its whitened residuals, from features.csv beside run.json."""
     path = os.path.join(os.path.dirname(run_json), "features.csv") if run_json else ""
@@ -170,7 +201,7 @@ def plot_pixel_deviation(out_dir, run_json):
     t0 = int(rows[0][key])
     t = [1e-9 * (int(r[key]) - t0) for r in rows]
     column = lambda name: [float(r[name]) for r in rows]  # noqa: E731
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(ONE_COLUMN_IN, 3.4), sharex=True)
     for i, (kind, name) in enumerate((("type 1 (stereo)", "stereo"), ("type 2 (temporal)",
                                                                       "temporal"))):
         top.plot(t, column("sigma_%s_px" % name), color=COLORS[i], label=kind + " median")
@@ -178,7 +209,7 @@ def plot_pixel_deviation(out_dir, run_json):
                  label=kind + " 90th percentile")
     top.set_ylabel("sigma [px]")
     top.set_title("Pixel deviation of each solve")
-    top.legend(fontsize="small")
+    top.legend()
     top.grid(True, alpha=0.3)
     bottom.plot(t, column("whitened_median"), color=COLORS[2], label="median")
     bottom.plot(t, column("whitened_p90"), color=COLORS[2], linestyle="--",
@@ -187,25 +218,31 @@ def plot_pixel_deviation(out_dir, run_json):
     bottom.set_ylabel("error / sigma")
     bottom.set_xlabel("t [s] from the first solve")
     bottom.set_title("Whitened visual residuals after each solve")
-    bottom.legend(fontsize="small")
+    bottom.legend()
     bottom.grid(True, alpha=0.3)
-    save(fig, os.path.join(out_dir, "pixel_deviation.png"))
+    save(fig, os.path.join(out_dir, "pixel_deviation.png"), formats)
 
 
 def cmd_eval(args):
     with open(os.path.join(args.out_dir, "metrics.json")) as f:
         metrics = json.load(f)
     e = read_errors(os.path.join(args.out_dir, "errors.csv"))
-    plot_trajectory(args.out_dir, e, metrics)
-    plot_position_errors(args.out_dir, e, metrics)
-    plot_init_errors(args.out_dir, e, metrics)
-    plot_indicator(args.out_dir, args.run_json)
-    plot_pixel_deviation(args.out_dir, args.run_json)
+    plot_trajectory(args.out_dir, e, metrics, args.formats)
+    plot_position_errors(args.out_dir, e, metrics, args.formats)
+    plot_init_errors(args.out_dir, e, metrics, args.formats)
+    plot_indicator(args.out_dir, args.run_json, args.formats)
+    plot_pixel_deviation(args.out_dir, args.run_json, args.formats)
 
 
 def cmd_compare(args):
     with open(os.path.join(args.out_dir, "compare.csv")) as f:
-        rows = [r for r in csv.DictReader(f) if r["status"] == "ok" and r["eval_dir"]]
+        all_rows = list(csv.DictReader(f))
+    # A config's colour is its place among all configs, so that it is the same in every figure
+    # even where some of its runs failed.
+    colors = {}
+    for r in all_rows:
+        colors.setdefault(r["config"], COLORS[len(colors) % len(COLORS)])
+    rows = [r for r in all_rows if r["status"] == "ok" and r["eval_dir"]]
     datasets = []
     for r in rows:
         if r["dataset"] not in datasets:
@@ -216,14 +253,11 @@ def cmd_compare(args):
             with open(os.path.join(r["eval_dir"], "metrics.json")) as f:
                 runs.append((r["config"], read_errors(os.path.join(r["eval_dir"], "errors.csv")),
                              json.load(f)))
-        plot_boxes(args.out_dir, d, runs)
-        plot_overlay(args.out_dir, d, runs)
-    configs = []
-    for r in rows:
-        if r["config"] not in configs:
-            configs.append(r["config"])
-    for c in configs:
-        plot_indicator_per_dataset(args.out_dir, c, [r for r in rows if r["config"] == c])
+        plot_boxes(args.out_dir, d, runs, colors, args.formats)
+        plot_overlay(args.out_dir, d, runs, colors, args.formats)
+    for c in colors:
+        plot_indicator_per_dataset(args.out_dir, c, [r for r in rows if r["config"] == c],
+                                   args.formats)
 
 
 def indicator_values(run_json):
@@ -234,25 +268,25 @@ def indicator_values(run_json):
     return (run.get("init") or {}).get("homography_indicator") or []
 
 
-def plot_indicator_per_dataset(out_dir, config, rows):
+def plot_indicator_per_dataset(out_dir, config, rows, formats):
     """Fig. 9 across scenes: the indicator of one config on every dataset."""
     series = [(r["dataset"], indicator_values(os.path.join(r["run_dir"], "run.json")))
               for r in rows]
     series = [(d, v) for d, v in series if v]
     if not series:
         return
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig, ax = plt.subplots(figsize=(ONE_COLUMN_IN, 2.6))
     ax.hist([v for _, v in series], bins=30, label=["%s (%d)" % (d, len(v)) for d, v in series],
             color=COLORS[:len(series)] if len(series) <= len(COLORS) else None)
     ax.set_xlabel("homography indicator (eq. 21)")
     ax.set_ylabel("features")
     ax.set_title("Homography indicator at initialization, %s" % config)
     ax.grid(True, alpha=0.3)
-    ax.legend()
-    save(fig, os.path.join(out_dir, "homography_indicator_%s.png" % config))
+    ax.legend(ncol=2)
+    save(fig, os.path.join(out_dir, "homography_indicator_%s.png" % config), formats)
 
 
-def plot_boxes(out_dir, dataset, runs):
+def plot_boxes(out_dir, dataset, runs, colors, formats):
     """Fig. 6: init-window error distributions per component, one box per config."""
     groups = []
     for g in GROUPS:
@@ -266,46 +300,61 @@ def plot_boxes(out_dir, dataset, runs):
             groups.append((g, per_run))
     if not groups:
         return
-    fig, axs = plt.subplots(1, len(groups), figsize=(5 * len(groups), 4.5), squeeze=False)
+    # One column: the groups (translation, velocity, Euler angles) one above the other.
+    fig, axs = plt.subplots(len(groups), 1, figsize=(ONE_COLUMN_IN, 1.5 * len(groups) + 0.4),
+                            squeeze=False)
     n = len(runs)
     width = 0.8 / n
-    for ax, ((title, _, _, subkeys, unit), per_run) in zip(axs[0], groups):
+    for ax, ((title, _, _, subkeys, unit), per_run) in zip(axs[:, 0], groups):
         for j, (name, cols) in enumerate(per_run):
             pos = [k + (j - (n - 1) / 2) * width for k in range(3)]
             bp = ax.boxplot(cols, positions=pos, widths=width * 0.9, patch_artist=True,
-                            showfliers=True, flierprops={"markersize": 2})
+                            showfliers=True, flierprops={"markersize": 1.5},
+                            boxprops={"linewidth": 0.5}, medianprops={"linewidth": 0.8},
+                            whiskerprops={"linewidth": 0.5}, capprops={"linewidth": 0.5})
             for box in bp["boxes"]:
-                box.set_facecolor(COLORS[j % len(COLORS)])
-                box.set_alpha(0.6)
-            ax.plot([], [], "s", color=COLORS[j % len(COLORS)], alpha=0.6, label=name)
+                box.set_facecolor(colors[name])
+                box.set_alpha(0.7)
+            ax.plot([], [], "s", color=colors[name], alpha=0.7, label=name)
         ax.set_xticks(range(3))
         ax.set_xticklabels(subkeys)
         ax.axhline(0.0, color="k", lw=0.5)
-        ax.set_title("%s error [%s]" % (title, unit))
+        ax.set_ylabel("%s error [%s]" % (title, unit))
         ax.grid(True, axis="y", alpha=0.3)
-        ax.legend(fontsize=8)
+    axs[0, 0].legend(ncol=2)
     fig.suptitle("Init-window errors on %s" % dataset)
-    save(fig, os.path.join(out_dir, "init_boxplots_%s.png" % dataset))
+    save(fig, os.path.join(out_dir, "init_boxplots_%s.png" % dataset), formats)
 
 
-def plot_overlay(out_dir, dataset, runs):
+def plot_overlay(out_dir, dataset, runs, colors, formats):
     """Fig. 10: position error per axis over time, one line per config, dashed RMSE."""
     frame = runs[0][2]["frame"]
-    fig, axs = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    fig, axs = plt.subplots(3, 1, figsize=(ONE_COLUMN_IN, 3.8), sharex=True)
     for i, ax in enumerate(axs):
         c = "xyz"[i]
-        for j, (name, e, m) in enumerate(runs):
-            color = COLORS[j % len(COLORS)]
+        for name, e, m in runs:
+            color = colors[name]
             r = m["long_term"]["ate_rmse_m"][c]
             ax.plot(e["t"], e["e_" + c], color=color, lw=1.0, label=name)
             ax.axhline(r, color=color, ls="--", lw=1.0, label="%s RMSE %.3g m" % (name, r))
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_ylabel("e_%s [m] (%s)" % (c, AXES[frame][i]))
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper left", fontsize=7, ncol=2)
+    axs[0].legend(loc="upper left", ncol=2)
     axs[-1].set_xlabel("time from start [s]")
     fig.suptitle("Position error on %s" % dataset)
-    save(fig, os.path.join(out_dir, "errors_position_%s.png" % dataset))
+    save(fig, os.path.join(out_dir, "errors_position_%s.png" % dataset), formats)
+
+
+def formats(text):
+    """--formats png,pdf,svg: the figure formats, each once, in the order given."""
+    names = [f.strip() for f in text.split(",")]
+    for f in names:
+        if f not in FORMATS:
+            raise argparse.ArgumentTypeError("unknown format '%s' (png, pdf, svg)" % f)
+    if len(set(names)) != len(names):
+        raise argparse.ArgumentTypeError("a format given twice in '%s'" % text)
+    return names
 
 
 def main():
@@ -315,8 +364,10 @@ def main():
     p = sub.add_parser("eval")
     p.add_argument("out_dir")
     p.add_argument("--run-json", default="")
+    p.add_argument("--formats", type=formats, default=["png"])
     p = sub.add_parser("compare")
     p.add_argument("out_dir")
+    p.add_argument("--formats", type=formats, default=["png"])
     args = parser.parse_args()
     {"eval": cmd_eval, "compare": cmd_compare}[args.command](args)
     return 0

@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "core/error.h"
 #include "eval/process.h"
 
 namespace hvio::eval {
@@ -30,6 +31,7 @@ PlotResult runScript(const PlotOptions& options, const std::string& out_dir,
     return result;
   }
   args.insert(args.begin(), {options.python, options.script});
+  args.insert(args.end(), {"--formats", formatList(options.formats)});
   const int rc = runProcess(args);
   if (rc != 0) {
     result.warning = "plots skipped: " + options.script + " exited with " + std::to_string(rc);
@@ -37,13 +39,42 @@ PlotResult runScript(const PlotOptions& options, const std::string& out_dir,
     return result;
   }
   for (const auto& entry : fs::directory_iterator(out_dir)) {
-    if (entry.path().extension() == ".png") result.pngs.push_back(entry.path().string());
+    const std::string extension = entry.path().extension().string();
+    const bool asked = std::any_of(options.formats.begin(), options.formats.end(),
+                                   [&](const std::string& f) { return extension == "." + f; });
+    if (asked) result.files.push_back(entry.path().string());
   }
-  std::sort(result.pngs.begin(), result.pngs.end());
+  std::sort(result.files.begin(), result.files.end());
   return result;
 }
 
 }  // namespace
+
+const std::vector<std::string>& plotFormats() {
+  static const std::vector<std::string> kFormats = {"png", "pdf", "svg"};
+  return kFormats;
+}
+
+std::string formatList(const std::vector<std::string>& formats) {
+  std::string list;
+  for (const std::string& f : formats) list += (list.empty() ? "" : ",") + f;
+  return list;
+}
+
+void checkPlotFormats(const std::vector<std::string>& formats) {
+  if (formats.empty()) throw InputError("--plot-format", 0, "--plot-format", "no format given");
+  for (size_t i = 0; i < formats.size(); ++i) {
+    const auto& known = plotFormats();
+    if (std::find(known.begin(), known.end(), formats[i]) == known.end()) {
+      throw InputError("--plot-format", 0, "--plot-format",
+                       "unknown format '" + formats[i] + "' (png, pdf, svg)");
+    }
+    if (std::find(formats.begin(), formats.begin() + i, formats[i]) != formats.begin() + i) {
+      throw InputError("--plot-format", 0, "--plot-format",
+                       "format '" + formats[i] + "' given twice");
+    }
+  }
+}
 
 std::string findPlotScript(const std::string& executable_path) {
   const fs::path dir = fs::path(executable_path).parent_path();

@@ -1,5 +1,6 @@
-// PNG plots drawn by eval/plot.py (matplotlib, Agg) from the files the evaluator wrote. Plots are
-// optional: a missing interpreter, matplotlib or script is a warning, never an error.
+// Plots drawn by eval/plot.py (matplotlib, Agg) from the files the evaluator wrote, in PNG, PDF
+// and/or SVG. Plots are optional: a missing interpreter, matplotlib or script is a warning, never
+// an error.
 #pragma once
 
 #include <string>
@@ -18,11 +19,19 @@ struct PlotOptions {
   // Debian's interpreter: the python3 first on PATH here does not see python3-matplotlib.
   std::string python = "/usr/bin/python3";
   std::string script = findPlotScript();
+  std::vector<std::string> formats = {"png"};  // each of png, pdf, svg at most once
 };
 
+// The plot formats plot.py draws.
+const std::vector<std::string>& plotFormats();
+// "png,pdf": the formats as plot.py's --formats and hvio's --plot-format take them.
+std::string formatList(const std::vector<std::string>& formats);
+// InputError naming --plot-format for no format, an unknown one or one given twice.
+void checkPlotFormats(const std::vector<std::string>& formats);
+
 struct PlotResult {
-  std::vector<std::string> pngs;  // written files, sorted
-  std::string warning;            // why there are no plots, empty on success
+  std::vector<std::string> files;  // written figures, every format, sorted
+  std::string warning;             // why there are no plots, empty on success
 };
 
 // `plot.py eval OUT_DIR [--run-json RUN_JSON]`: trajectory views, error vs time, init-window

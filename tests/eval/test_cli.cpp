@@ -44,6 +44,25 @@ TEST(Cli, EvalBadInputExitsTwo) {
   EXPECT_EQ(hvio({"eval", "--dataset", dir + "/dataset", "--reference", dir + "/a.tum"}), 2);
 }
 
+// A figure format plot.py does not draw is exit 2 naming it, from eval and from compare (before
+// any run), and so is a format given twice.
+TEST(Cli, UnknownPlotFormatExitsTwoNamingIt) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
+  const hvio::test::CliResult eval = hvio::test::runHvio(
+      {"eval", "--dataset", dir + "/dataset", "--run", dir + "/run", "--plot-format", "png,bmp"});
+  EXPECT_EQ(eval.exit_code, 2);
+  EXPECT_NE(eval.err.find("--plot-format: bmp"), std::string::npos) << eval.err;
+  EXPECT_FALSE(fs::exists(dir + "/run/eval"));
+  std::ofstream(dir + "/a.yaml") << "estimator: {}\n";
+  const hvio::test::CliResult compare =
+      hvio::test::runHvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/a.yaml",
+                           "--out", dir + "/cmp", "--plot-format", "svg,svg"});
+  EXPECT_EQ(compare.exit_code, 2);
+  EXPECT_NE(compare.err.find("format 'svg' given twice"), std::string::npos) << compare.err;
+  EXPECT_FALSE(fs::exists(dir + "/cmp"));
+}
+
 TEST(Cli, CompareWithAFailingRunExitsOneAndWritesTheTable) {
   const hvio::test::TempDir tmp;
   // On a dataset without images `hvio run` fails whatever its state of completion.

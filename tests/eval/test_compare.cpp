@@ -117,6 +117,46 @@ TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
   EXPECT_EQ(csv[4][col("change_ate_rmse_m_percent")], "");
 }
 
+// compare.tex: the paper's Table 2 layout, a column group per config, the smallest value of each
+// column in bold, the change against the first config below each dataset, LaTeX specials escaped.
+TEST(Compare, TexTableInThePapersLayout) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
+  std::vector<CompareRow> rows(4);
+  rows[0] = {"take_off", "baseline", "r0", "e0", metrics(0.1, 0.2, 0.3, 1.0), ""};
+  rows[1] = {"take_off", "paper", "r1", "e1", metrics(0.0616, 0.0202, 0.3, 0.5), ""};
+  rows[2] = {"lawn", "baseline", "r2", "e2", metrics(0.2, 0.2, 0.2, 2.0), ""};
+  rows[3] = {"lawn", "paper", "r3", "e3", std::nullopt, "hvio run exited with 1"};
+  writeComparison(rows, dir, {"Errors \\& drift", "tab:x"});
+  const std::string tex = readAll(dir + "/compare.tex");
+  EXPECT_NE(tex.find("\\caption{Errors \\& drift}\n\\label{tab:x}"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("& \\multicolumn{5}{c}{baseline} & \\multicolumn{5}{c}{paper} \\\\"),
+            std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find("\\cmidrule(lr){2-6}\\cmidrule(lr){7-11}"), std::string::npos) << tex;
+  // Paper is better in x, y and ATE; z ties (both bold); drift ties at 1.00.
+  EXPECT_NE(tex.find("take\\_off & 0.100 & 0.200 & \\textbf{0.300} & 1.000 & \\textbf{1.00} & "
+                     "\\textbf{0.062} & \\textbf{0.020} & \\textbf{0.300} & \\textbf{0.500} & "
+                     "\\textbf{1.00} \\\\"),
+            std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find("\\quad\\textit{change [\\%]} &  &  &  &  &  & $-38.4$ & $-89.9$ & $+0.0$ & "
+                     "$-50.0$ & $+0.0$ \\\\"),
+            std::string::npos)
+      << tex;
+  // The failed run has no values; the summary is over the one dataset both have.
+  EXPECT_NE(tex.find("lawn & \\textbf{0.200} & \\textbf{0.200} & \\textbf{0.200} & "
+                     "\\textbf{2.000} & \\textbf{1.00} & -- & -- & -- & -- & -- \\\\"),
+            std::string::npos)
+      << tex;
+  EXPECT_NE(
+      tex.find("ATE lower, Wilcoxon $p$ & \\multicolumn{5}{c}{} & \\multicolumn{5}{c}{1 of 1, "
+               "$p = 1.000$} \\\\"),
+      std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find("\\bottomrule\n\\end{tabular}}\n\\end{table*}\n"), std::string::npos) << tex;
+}
+
 // Six datasets, all with a lower ATE for paper: the exact two-sided Wilcoxon p is 2 / 2^6; the
 // upper median of the changes is -20 %, its bootstrap interval lies within their range.
 TEST(Compare, SummaryGivesTheIntervalAndTheWilcoxonP) {
@@ -254,7 +294,7 @@ TEST(Compare, PlotsPerDatasetAndPerConfig) {
   o.executable = fakeRun(dir, dir + "/fx/run");
   const CompareResult r = runComparison(o);
   std::vector<std::string> names;
-  for (const std::string& p : r.plots.pngs) names.push_back(fs::path(p).filename().string());
+  for (const std::string& p : r.plots.files) names.push_back(fs::path(p).filename().string());
   // The failed "bad" config has no plots; "good" has the fixture's indicator values.
   EXPECT_EQ(names, (std::vector<std::string>{"errors_position_dataset.png",
                                              "homography_indicator_good.png",
@@ -645,7 +685,7 @@ TEST(CompareScaleOut, CollectingWhatIsNotAComparisonIsAnInputError) {
   const std::string head =
       "{\"hvio_compare_plan\": 1, \"out_dir\": \"o\", \"executable\": \"h\", "
       "\"log_flag\": \"\",\n\"eval\": {\"frame\": \"enu\", \"align\": \"posyaw\", "
-      "\"max_gap_s\": 0.25, \"plots\": false},\n";
+      "\"max_gap_s\": 0.25, \"plots\": false, \"plot_formats\": [\"png\"]},\n";
   refused(head + "\"runs\": 3}\n", "runs");
   refused(head + "\"runs\": [{\"dataset\": \"d\"}]}\n", "config");
   c.jobs = 0;

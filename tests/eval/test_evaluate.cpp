@@ -722,7 +722,7 @@ TEST(EvaluatePlots, MissingPythonIsAWarningAndEverythingElseIsWritten) {
   o.plots = true;
   o.plot.python = "/no/such/python3";
   const EvalResult r = evaluateRun(o);
-  EXPECT_TRUE(r.plots.pngs.empty());
+  EXPECT_TRUE(r.plots.files.empty());
   EXPECT_NE(r.plots.warning.find("/no/such/python3 not found"), std::string::npos);
   EXPECT_TRUE(fs::exists(r.metrics_json));
   EXPECT_TRUE(fs::exists(r.table_md));
@@ -739,7 +739,7 @@ TEST(EvaluatePlots, PythonWithoutMatplotlibIsAWarning) {
   o.plots = true;
   o.plot.python = dir + "/bin/python3";
   const EvalResult r = evaluateRun(o);
-  EXPECT_TRUE(r.plots.pngs.empty());
+  EXPECT_TRUE(r.plots.files.empty());
   EXPECT_NE(r.plots.warning.find("cannot import matplotlib"), std::string::npos);
 }
 
@@ -754,7 +754,7 @@ TEST(EvaluatePlots, MissingOrFailingScriptIsAWarning) {
   o.plot.script = dir + "/failing.py";
   const EvalResult r = evaluateRun(o);
   EXPECT_NE(r.plots.warning.find("exited with 3"), std::string::npos) << r.plots.warning;
-  EXPECT_TRUE(r.plots.pngs.empty());
+  EXPECT_TRUE(r.plots.files.empty());
   EXPECT_TRUE(fs::exists(r.metrics_json));
 }
 
@@ -767,10 +767,46 @@ TEST(EvaluatePlots, DebianPythonDrawsEveryFigure) {
   const EvalResult r = evaluateRun(o);
   EXPECT_EQ(r.plots.warning, "");
   std::vector<std::string> names;
-  for (const std::string& p : r.plots.pngs) names.push_back(fs::path(p).filename().string());
+  for (const std::string& p : r.plots.files) names.push_back(fs::path(p).filename().string());
   EXPECT_EQ(names, (std::vector<std::string>{"errors_init_window.png", "errors_position.png",
                                              "homography_indicator.png", "pixel_deviation.png",
                                              "trajectory_side.png", "trajectory_top.png"}));
+}
+
+// Every figure in every format asked for: a PNG, a PDF and an SVG of each; and only those asked.
+TEST(EvaluatePlots, EveryFigureInEveryFormatAskedFor) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
+  EvalOptions o = datasetOptions(dir);
+  o.plots = true;
+  o.plot.script = HVIO_PLOT_SCRIPT;
+  o.plot.formats = {"svg", "pdf"};
+  const EvalResult r = evaluateRun(o);
+  EXPECT_EQ(r.plots.warning, "");
+  size_t pdf = 0, svg = 0;
+  for (const std::string& p : r.plots.files) {
+    const std::string ext = fs::path(p).extension().string();
+    pdf += ext == ".pdf";
+    svg += ext == ".svg";
+    EXPECT_NE(ext, ".png") << p;
+    const std::string head = hvio::test::readText(p).substr(0, 5);
+    EXPECT_EQ(head, ext == ".pdf" ? "%PDF-" : "<?xml") << p;
+  }
+  EXPECT_EQ(pdf, 6u);
+  EXPECT_EQ(svg, 6u);
+  EXPECT_FALSE(fs::exists(r.out_dir + "/errors_position.png"));
+
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"bmp"}, std::vector<std::string>{"png", "png"},
+        std::vector<std::string>{}}) {
+    o.plot.formats = bad;
+    try {
+      evaluateRun(o);
+      ADD_FAILURE() << "plot formats accepted: " << bad.size();
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "--plot-format");
+    }
+  }
 }
 
 // The script beside the executable (the build tree), else in ../share/hvio (an install), else the
