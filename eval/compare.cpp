@@ -14,10 +14,9 @@
 #include <spdlog/spdlog.h>
 
 #include "core/error.h"
-#include "core/statistics.h"
 #include "eval/compare_plan.h"
+#include "eval/compare_table.h"
 #include "eval/process.h"
-#include "eval/significance.h"
 #include "eval/sweep.h"
 #include "io/atomic_file.h"
 
@@ -25,34 +24,7 @@ namespace hvio::eval {
 namespace fs = std::filesystem;
 namespace {
 
-using Getter = std::optional<double> CompareValues::*;
-
-struct Column {
-  const char* csv_name;
-  const char* md_name;
-  const char* unit;
-  Getter value;
-};
-
-const std::vector<Column>& columns() {
-  static const std::vector<Column> kColumns = {
-      {"init_rmse_x_m", "init RMSE x", " [m]", &CompareValues::init_rmse_x_m},
-      {"init_rmse_y_m", "init RMSE y", " [m]", &CompareValues::init_rmse_y_m},
-      {"init_rmse_z_m", "init RMSE z", " [m]", &CompareValues::init_rmse_z_m},
-      {"ate_rmse_m", "ATE", " [m]", &CompareValues::ate_rmse_m},
-      {"drift_percent", "drift", " [% of distance]", &CompareValues::drift_percent},
-      {"max_abs_error_m", "max error", " [m]", &CompareValues::max_abs_error_m},
-  };
-  return kColumns;
-}
-
-std::string number(const std::optional<double>& v, int decimals, const char* missing) {
-  return v ? fmt::format("{:.{}f}", *v, decimals) : std::string(missing);
-}
-
-std::string percent(const std::optional<double>& v) {
-  return v ? fmt::format("{:+.1f} %", *v) : std::string("n/a");
-}
+using namespace table;  // NOLINT(google-build-using-namespace): the tables' parts
 
 // CSV field: quoted when it holds a comma, quote or line break.
 std::string csvField(const std::string& s) {
@@ -63,31 +35,6 @@ std::string csvField(const std::string& s) {
     quoted += (c == '\n' || c == '\r') ? ' ' : c;
   }
   return quoted + "\"";
-}
-
-std::string status(const CompareRow& row) { return row.metrics ? "ok" : "failed"; }
-
-std::string initialized(const CompareRow& row) {
-  if (!row.metrics || !row.metrics->initialized) return "";
-  return *row.metrics->initialized ? "yes" : "no";
-}
-
-// The first config's row of each dataset.
-std::map<std::string, const CompareRow*> baselines(const std::vector<CompareRow>& rows) {
-  std::map<std::string, const CompareRow*> base;
-  if (rows.empty()) return base;
-  for (const CompareRow& r : rows) {
-    if (r.config == rows.front().config && !base.count(r.dataset)) base[r.dataset] = &r;
-  }
-  return base;
-}
-
-std::vector<std::optional<double>> changes(const CompareRow& row, const CompareRow* base) {
-  const CompareValues v = compareValues(row.metrics);
-  const CompareValues b = compareValues(base ? base->metrics : std::nullopt);
-  std::vector<std::optional<double>> out;
-  for (const Column& c : columns()) out.push_back(relativeChangePercent(b.*c.value, v.*c.value));
-  return out;
 }
 
 // A markdown table header: the given columns around the metric columns.
@@ -126,90 +73,15 @@ void writeChanges(std::ostream& out, const std::vector<CompareRow>& rows,
   for (const std::string& s : sentences) out << s << '\n';
 }
 
-// "[low, high] %" of an interval of changes in %.
-std::string interval(const std::optional<Interval>& ci) {
-  return ci ? fmt::format("[{:+.1f}, {:+.1f}] %", ci->low, ci->high) : std::string("n/a");
-}
-
-std::string pValue(const std::optional<double>& p) {
-  if (!p) return "n/a";
-  return *p < 0.001 ? std::string("< 0.001") : fmt::format("{:.3f}", *p);
-}
-
-// The configs in first-seen order.
-std::vector<std::string> configNames(const std::vector<CompareRow>& rows) {
-  std::vector<std::string> configs;
-  for (const CompareRow& r : rows) {
-    if (std::find(configs.begin(), configs.end(), r.config) == configs.end()) {
-      configs.push_back(r.config);
-    }
-  }
-  return configs;
-}
-
-// One config over all datasets: how often it ran and initialized, the median of each metric, and
-// against the first config on the datasets where both have an ATE: the median change with its
-// bootstrap 95 % interval, on how many it was lower and the Wilcoxon signed-rank p of the paired
-// ATE differences (eval/significance.h). With several seeds of a scenario this says whether a
-// difference is systematic or one dataset's luck.
-struct ConfigSummary {
-  std::string config;
-  size_t runs = 0, ok = 0, initialized = 0, lower = 0, paired = 0;
-  std::vector<std::optional<double>> medians;  // per column
-  std::optional<double> median_change_percent;
-  std::optional<Interval> change_interval;
-  std::optional<double> wilcoxon_p;
-};
-
-std::vector<ConfigSummary> summarize(const std::vector<CompareRow>& rows,
-                                     const std::map<std::string, const CompareRow*>& base,
-                                     const std::string& first) {
-  const auto medianOf = [](const std::vector<double>& v) {
-    return v.empty() ? std::optional<double>() : std::optional<double>(median(v));
-  };
-  std::vector<ConfigSummary> summaries;
-  for (const std::string& config : configNames(rows)) {
-    ConfigSummary s;
-    s.config = config;
-    std::vector<std::vector<double>> values(columns().size());
-    std::vector<double> change_percent, difference_m;
-    for (const CompareRow& r : rows) {
-      if (r.config != config) continue;
-      ++s.runs;
-      if (!r.metrics) continue;
-      ++s.ok;
-      if (r.metrics->initialized.value_or(false)) ++s.initialized;
-      const CompareValues v = compareValues(r.metrics);
-      for (size_t c = 0; c < columns().size(); ++c) {
-        if (v.*columns()[c].value) values[c].push_back(*(v.*columns()[c].value));
-      }
-      const auto it = base.find(r.dataset);
-      if (config == first || it == base.end()) continue;
-      const std::optional<double> b = compareValues(it->second->metrics).ate_rmse_m;
-      const std::optional<double> change = relativeChangePercent(b, v.ate_rmse_m);
-      if (!change) continue;
-      change_percent.push_back(*change);
-      difference_m.push_back(*v.ate_rmse_m - *b);
-      if (*v.ate_rmse_m < *b) ++s.lower;
-    }
-    for (const std::vector<double>& v : values) s.medians.push_back(medianOf(v));
-    s.paired = change_percent.size();
-    s.median_change_percent = medianOf(change_percent);
-    s.change_interval = bootstrapMedianInterval(change_percent);
-    s.wilcoxon_p = wilcoxonSignedRankP(difference_m);
-    summaries.push_back(std::move(s));
-  }
-  return summaries;
-}
-
+// The summary per config (ConfigSummary) as a markdown table.
 void writeSummary(std::ostream& out, const std::vector<CompareRow>& rows,
-                  const std::map<std::string, const CompareRow*>& base, const std::string& first) {
+                  const std::string& first) {
   out << "\n## Summary over datasets (medians)\n\n";
   writeMdHeader(
       out, {"config", "runs ok", "initialized"},
       {"ATE change vs " + first, "ATE change 95 % CI", "ATE lower than " + first, "Wilcoxon p"},
       true);
-  for (const ConfigSummary& s : summarize(rows, base, first)) {
+  for (const ConfigSummary& s : summarize(rows)) {
     out << "| " << s.config << " | " << s.ok << '/' << s.runs << " | " << s.initialized << '/'
         << s.runs << " |";
     for (const auto& m : s.medians) out << ' ' << number(m, 3, "n/a") << " |";
@@ -243,7 +115,7 @@ void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
   const bool datasets = std::any_of(rows.begin(), rows.end(), [&](const CompareRow& r) {
     return r.dataset != rows.front().dataset;
   });
-  if (datasets) writeSummary(out, rows, base, first);
+  if (datasets) writeSummary(out, rows, first);
   bool any_failed = false;
   for (const CompareRow& r : rows) {
     if (r.metrics) continue;
@@ -251,177 +123,6 @@ void writeMd(std::ostream& out, const std::vector<CompareRow>& rows) {
     any_failed = true;
     out << "- " << r.dataset << " / " << r.config << ": " << r.failure << '\n';
   }
-}
-
-// LaTeX text: the characters LaTeX treats specially, escaped.
-std::string texEscape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '\\':
-        out += "\\textbackslash{}";
-        break;
-      case '~':
-        out += "\\textasciitilde{}";
-        break;
-      case '^':
-        out += "\\textasciicircum{}";
-        break;
-      case '&':
-      case '%':
-      case '$':
-      case '#':
-      case '_':
-      case '{':
-      case '}':
-        out += '\\';
-        out += c;
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-// The paper's Table 2 columns: init-window RMSE x, y, z, long-term ATE and drift.
-constexpr size_t kTexColumns = 5;
-constexpr int kTexDecimals[kTexColumns] = {3, 3, 3, 3, 2};
-
-std::string texNumber(const std::optional<double>& v, int decimals, bool bold) {
-  if (!v) return "--";
-  const std::string text = fmt::format("{:.{}f}", *v, decimals);
-  return bold ? "\\textbf{" + text + "}" : text;
-}
-
-std::string texPercent(const std::optional<double>& v) {
-  return v ? fmt::format("${:+.1f}$", *v) : std::string("--");
-}
-
-// The values of one table line, one group of kTexColumns per config (null: no value), written
-// with the smallest of each column across the configs in bold (ties all bold, at the printed
-// precision).
-void writeTexValues(std::ostream& out,
-                    const std::vector<std::vector<std::optional<double>>>& groups) {
-  std::vector<std::optional<double>> best(kTexColumns);
-  for (const auto& g : groups) {
-    for (size_t c = 0; c < kTexColumns; ++c) {
-      if (!g[c]) continue;
-      const double rounded = std::stod(fmt::format("{:.{}f}", *g[c], kTexDecimals[c]));
-      if (!best[c] || rounded < *best[c]) best[c] = rounded;
-    }
-  }
-  for (const auto& g : groups) {
-    for (size_t c = 0; c < kTexColumns; ++c) {
-      const bool is_best =
-          g[c] && std::stod(fmt::format("{:.{}f}", *g[c], kTexDecimals[c])) == *best[c];
-      out << " & " << texNumber(g[c], kTexDecimals[c], is_best && groups.size() > 1);
-    }
-  }
-  out << " \\\\\n";
-}
-
-std::vector<std::optional<double>> texGroup(const CompareValues& v) {
-  return {v.init_rmse_x_m, v.init_rmse_y_m, v.init_rmse_z_m, v.ate_rmse_m, v.drift_percent};
-}
-
-// compare.tex: a booktabs table in the layout of the paper's Table 2 (a row per dataset, a column
-// group per config), each dataset followed by the change against the first config, then the
-// medians and the significance of the ATE change over the datasets.
-void writeTex(std::ostream& out, const std::vector<CompareRow>& rows, const TexOptions& tex) {
-  const auto base = baselines(rows);
-  const std::vector<std::string> configs = configNames(rows);
-  const std::string first = configs.empty() ? "" : configs.front();
-  std::vector<std::string> datasets;
-  for (const CompareRow& r : rows) {
-    if (std::find(datasets.begin(), datasets.end(), r.dataset) == datasets.end()) {
-      datasets.push_back(r.dataset);
-    }
-  }
-  const auto rowOf = [&](const std::string& dataset, const std::string& config) {
-    const auto it = std::find_if(rows.begin(), rows.end(), [&](const CompareRow& r) {
-      return r.dataset == dataset && r.config == config;
-    });
-    return it == rows.end() ? nullptr : &*it;
-  };
-  const size_t n = configs.size();
-  out << "% Written by hvio compare. Needs \\usepackage{booktabs} and \\usepackage{graphicx}.\n"
-      << "% Bold: the smallest value of each column among the configs. Changes in % against "
-      << texEscape(first) << ", negative: smaller error.\n"
-      << "\\begin{table*}[t]\n\\centering\n\\caption{" << tex.caption << "}\n\\label{" << tex.label
-      << "}\n\\resizebox{\\textwidth}{!}{%\n\\begin{tabular}{l";
-  for (size_t k = 0; k < n; ++k) out << (k ? "@{\\quad}" : "") << "rrrrr";
-  out << "}\n\\toprule\n";
-  for (const std::string& c : configs) out << " & \\multicolumn{5}{c}{" << texEscape(c) << "}";
-  out << " \\\\\n";
-  for (size_t k = 0; k < n; ++k) {
-    out << "\\cmidrule(lr){" << 2 + 5 * k << '-' << 6 + 5 * k << "}";
-  }
-  out << "\n";
-  for (size_t k = 0; k < n; ++k) out << " & \\multicolumn{3}{c}{init RMSE [m]} & ATE & drift";
-  out << " \\\\\nDataset";
-  for (size_t k = 0; k < n; ++k) out << " & $x$ & $y$ & $z$ & [m] & [\\%]";
-  out << " \\\\\n\\midrule\n";
-  for (const std::string& d : datasets) {
-    std::vector<std::vector<std::optional<double>>> groups;
-    for (const std::string& c : configs) {
-      const CompareRow* r = rowOf(d, c);
-      groups.push_back(texGroup(compareValues(r ? r->metrics : std::nullopt)));
-    }
-    out << texEscape(d);
-    writeTexValues(out, groups);
-    if (n < 2) continue;
-    out << "\\quad\\textit{change [\\%]}";
-    const auto it = base.find(d);
-    for (const std::string& c : configs) {
-      const CompareRow* r = rowOf(d, c);
-      for (size_t col = 0; col < kTexColumns; ++col) {
-        if (c == first || !r) {
-          out << " & ";
-          continue;
-        }
-        out << " & " << texPercent(changes(*r, it == base.end() ? nullptr : it->second)[col]);
-      }
-    }
-    out << " \\\\\n";
-  }
-  if (datasets.size() > 1) {
-    const std::vector<ConfigSummary> summaries = summarize(rows, base, first);
-    std::vector<std::vector<std::optional<double>>> medians;
-    for (const ConfigSummary& s : summaries) {
-      medians.push_back({s.medians[0], s.medians[1], s.medians[2], s.medians[3], s.medians[4]});
-    }
-    out << "\\midrule\nMedian";
-    writeTexValues(out, medians);
-    if (n > 1) {
-      out << "ATE change [\\%], 95\\,\\% CI";
-      for (const ConfigSummary& s : summaries) {
-        out << " & \\multicolumn{5}{c}{";
-        if (s.config != first) {
-          out << texPercent(s.median_change_percent);
-          if (s.change_interval) {
-            out << fmt::format(" [${:+.1f}$, ${:+.1f}$]", s.change_interval->low,
-                               s.change_interval->high);
-          }
-        }
-        out << "}";
-      }
-      out << " \\\\\nATE lower, Wilcoxon $p$";
-      for (const ConfigSummary& s : summaries) {
-        out << " & \\multicolumn{5}{c}{";
-        if (s.config != first) {
-          out << s.lower << " of " << s.paired;
-          if (s.wilcoxon_p) {
-            out << (*s.wilcoxon_p < 0.001 ? std::string(", $p < 0.001$")
-                                          : fmt::format(", $p = {:.3f}$", *s.wilcoxon_p));
-          }
-        }
-        out << "}";
-      }
-      out << " \\\\\n";
-    }
-  }
-  out << "\\bottomrule\n\\end{tabular}}\n\\end{table*}\n";
 }
 
 void writeCsv(std::ostream& out, const std::vector<CompareRow>& rows) {
