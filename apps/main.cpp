@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
 
   CLI::App app{"hvio: homography-initialized stereo VIO for a downward-looking MAV camera"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("hvio ") + hvio::kVersion);
+  app.set_version_flag(
+      "--version", std::string("hvio ") + hvio::kVersion + " (git " + hvio::gitRevision() + ")");
   bool verbose = false;
   bool quiet = false;
   app.add_flag("-v,--verbose", verbose, "debug logging");

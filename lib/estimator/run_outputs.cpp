@@ -161,6 +161,7 @@ void writeRunJson(const std::string& path, const RunRecord& record, const RunInf
                   const Config& config) {
   Json root = Json::object();
   root["version"] = kVersion;
+  root["git_revision"] = gitRevision();
   root["dataset"] = info.dataset;
   root["config"] = yamlToJson(config.tree());
   root["config_file"] = info.config_file;
