@@ -20,6 +20,7 @@ void report(const eval::CompareResult& result) {
   std::ifstream table(result.compare_md);
   std::cout << table.rdbuf() << "\ncompare: " << result.compare_md << "\n         "
             << result.compare_csv << "\n         " << result.compare_tex << '\n';
+  if (!result.report_html.empty()) std::cout << "report: " << result.report_html << '\n';
   for (const std::string& file : result.plots.files) std::cout << "plot: " << file << '\n';
   if (result.failed > 0) {
     throw std::runtime_error(std::to_string(result.failed) + " of " +
@@ -41,12 +42,13 @@ void run(const eval::CompareOptions& options) {
 
 }  // namespace
 
-void addCompareCommand(CLI::App& app) {
+void addCompareCommand(CLI::App& app, const std::vector<std::string>& argv) {
   CLI::App* cmd = app.add_subcommand(
       "compare",
-      "run every config on every dataset, evaluate, write compare.md / compare.csv "
+      "run every config on every dataset, evaluate, write compare.md / .csv / .tex, report.html "
       "with the change against the first config");
   auto options = std::make_shared<eval::CompareOptions>();
+  options->command_line = argv;
   cmd->add_option("--dataset", options->datasets, "ASL dataset folder (repeatable)");
   cmd->add_option("--config", options->configs,
                   "config file (repeatable; the first is the "
@@ -82,15 +84,16 @@ void addCompareCommand(CLI::App& app) {
       ->type_name("DIR");
   cmd->add_flag("--resume", collect->resume,
                 "with --collect: first run again the runs that are missing or failed");
-  cmd->callback([cmd, options, collect] {
+  cmd->callback([cmd, options, collect, argv] {
     if (collect->out_dir.empty()) {
       if (collect->resume) throw InputError("--resume", 0, "--resume", "needs --collect DIR");
       run(*options);
       return;
     }
     // The plan holds every setting of the runs: only how to run them may be given again.
-    for (const char* planned : {"--dataset", "--config", "--out", "--set", "--sweep", "--plan-only",
-                                "--runner", "--frame", "--align", "--max-gap", "--no-plots"}) {
+    for (const char* planned :
+         {"--dataset", "--config", "--out", "--set", "--sweep", "--plan-only", "--runner",
+          "--frame", "--align", "--max-gap", "--no-plots", "--plot-format", "--no-report"}) {
       if (cmd->count(planned) > 0) {
         throw InputError(planned, 0, planned,
                          "not with --collect: the runs' settings are those of its plan.json");
@@ -98,6 +101,7 @@ void addCompareCommand(CLI::App& app) {
     }
     collect->jobs = options->jobs;
     collect->tex = options->tex;
+    collect->command_line = argv;
     collect->plot = options->eval.plot;
     report(eval::collectComparison(*collect));
   });

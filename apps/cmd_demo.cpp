@@ -21,6 +21,7 @@ struct DemoOptions {
   std::string out;
   double duration_s = 0.0;
   bool plots = true;
+  std::vector<std::string> command_line;  // for report.html
 };
 
 std::string makeOutDir(const std::string& requested) {
@@ -58,11 +59,12 @@ void runDemo(const DemoOptions& options) {
   compare.configs = {(configs / "baseline.yaml").string(), (configs / "paper.yaml").string()};
   compare.out_dir = (out / "compare").string();
   compare.eval.plots = options.plots;
+  compare.command_line = options.command_line;
   const eval::CompareResult result = eval::runComparison(compare);
   std::ifstream table(result.compare_md);
   std::cout << table.rdbuf() << "\nEverything is in " << out.string() << ":\n"
             << "  dataset   " << dataset << "\n  configs   " << configs.string() << "\n  table     "
-            << result.compare_md << "\n";
+            << result.compare_md << "\n  report    " << result.report_html << "\n";
   for (const auto& row : result.rows) {
     if (!row.eval_dir.empty()) std::cout << "  eval      " << row.eval_dir << "\n";
   }
@@ -74,8 +76,9 @@ void runDemo(const DemoOptions& options) {
 
 }  // namespace
 
-void addDemoCommand(CLI::App& app) {
+void addDemoCommand(CLI::App& app, const std::vector<std::string>& argv) {
   auto options = std::make_shared<DemoOptions>();
+  options->command_line = argv;
   CLI::App* cmd = app.add_subcommand(
       "demo",
       "simulate a take-off, run the paper system and the VINS-Fusion-like baseline, evaluate "
@@ -85,7 +88,7 @@ void addDemoCommand(CLI::App& app) {
                   "seconds to simulate (default: the whole take-off scenario)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag(
-      "--no-plots", [options](int64_t) { options->plots = false; }, "skip the PNG plots");
+      "--no-plots", [options](int64_t) { options->plots = false; }, "skip the plots");
   cmd->callback([options] { runDemo(*options); });
 }
 

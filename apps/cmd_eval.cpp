@@ -8,12 +8,13 @@
 
 namespace hvio::app {
 
-void addEvalCommand(CLI::App& app) {
+void addEvalCommand(CLI::App& app, const std::vector<std::string>& argv) {
   CLI::App* cmd = app.add_subcommand(
       "eval",
       "score a run (or a trajectory file) against RTK / ground truth: metrics.json, "
-      "errors.csv, table.md, plots");
+      "errors.csv, table.md, plots, report.html");
   auto options = std::make_shared<eval::EvalOptions>();
+  options->command_line = argv;
   auto init_window = std::make_shared<std::string>();
   auto* dataset = cmd->add_option("--dataset", options->dataset_dir, "ASL dataset folder");
   auto* run = cmd->add_option("--run", options->run_dir,
@@ -41,6 +42,7 @@ void addEvalCommand(CLI::App& app) {
     std::ifstream table(result.table_md);
     std::cout << table.rdbuf() << "\nmetrics: " << result.metrics_json
               << "\nerrors: " << result.errors_csv << '\n';
+    if (!result.report_html.empty()) std::cout << "report: " << result.report_html << '\n';
     for (const std::string& file : result.plots.files) std::cout << "plot: " << file << '\n';
   });
 }

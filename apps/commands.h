@@ -14,9 +14,10 @@ void addSimulateCommand(CLI::App& app);
 void simulateScenario(const std::string& scenario, const std::vector<std::string>& overrides,
                       const std::string& out_dir);
 void addRunCommand(CLI::App& app);
-void addEvalCommand(CLI::App& app);
-void addCompareCommand(CLI::App& app);
+// argv: the whole command line, which report.html shows.
+void addEvalCommand(CLI::App& app, const std::vector<std::string>& argv);
+void addCompareCommand(CLI::App& app, const std::vector<std::string>& argv);
 void addImportCommand(CLI::App& app);
-void addDemoCommand(CLI::App& app);
+void addDemoCommand(CLI::App& app, const std::vector<std::string>& argv);
 
 }  // namespace hvio::app

@@ -33,6 +33,9 @@ inline void addEvalFlags(CLI::App* cmd, eval::EvalOptions* options) {
   cmd->add_flag(
       "--no-plots", [options](int64_t) { options->plots = false; },
       "skip the plots (eval/plot.py)");
+  cmd->add_flag(
+      "--no-report", [options](int64_t) { options->report = false; },
+      "skip report.html (the page that holds the tables, figures and provenance)");
   cmd->add_option("--plot-format", options->plot.formats,
                   "figure formats, comma-separated: png, pdf, svg (default png)")
       ->delimiter(',')

@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -31,10 +32,11 @@ int main(int argc, char** argv) {
   });
   hvio::app::addSimulateCommand(app);
   hvio::app::addRunCommand(app);
-  hvio::app::addEvalCommand(app);
-  hvio::app::addCompareCommand(app);
+  const std::vector<std::string> command_line(argv, argv + argc);
+  hvio::app::addEvalCommand(app, command_line);
+  hvio::app::addCompareCommand(app, command_line);
   hvio::app::addImportCommand(app);
-  hvio::app::addDemoCommand(app);
+  hvio::app::addDemoCommand(app, command_line);
 
   try {
     app.parse(argc, argv);

@@ -1,7 +1,7 @@
 # hvio::eval (DESIGN §1, §7): RTK -> local ENU/NED, association, alignment, metrics, reports,
 # plots (eval/plot.py) and the config comparison. Depends on core/io only.
 add_library(hvio_eval
-  alignment.cpp compare.cpp compare_plan.cpp compare_table.cpp compare_tex.cpp evaluate.cpp geodetic.cpp metrics.cpp plots.cpp
+  alignment.cpp compare.cpp compare_plan.cpp compare_report.cpp compare_table.cpp compare_tex.cpp evaluate.cpp geodetic.cpp html_report.cpp metrics.cpp plots.cpp
   process.cpp report.cpp run_info.cpp significance.cpp sweep.cpp trajectory.cpp)
 add_library(hvio::eval ALIAS hvio_eval)
 target_include_directories(hvio_eval PUBLIC ${PROJECT_SOURCE_DIR})

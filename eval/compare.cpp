@@ -216,6 +216,7 @@ void executeRun(const ComparePlan& plan, const PlannedRun& run) {
     eval.dataset_dir = run.dataset_dir;
     eval.run_dir = run.run_dir;
     eval.out_dir = (fs::path(run.run_dir) / "eval").string();
+    eval.command_line = evalArgv(plan, run);  // what the jobs.txt line runs, for report.html
     try {
       evaluateRun(eval);
     } catch (const std::exception& e) {
@@ -241,7 +242,8 @@ void executeRuns(const ComparePlan& plan, const std::vector<size_t>& which, int 
 }
 
 // The rows of every planned run from disk, the tables and the plots.
-CompareResult tabulate(const ComparePlan& plan, const TexOptions& tex) {
+CompareResult tabulate(const ComparePlan& plan, const TexOptions& tex,
+                       const std::vector<std::string>& command_line) {
   CompareResult result;
   for (const PlannedRun& run : plan.runs) {
     result.rows.push_back(collectRow(run));
@@ -254,9 +256,32 @@ CompareResult tabulate(const ComparePlan& plan, const TexOptions& tex) {
   result.compare_csv = (out / "compare.csv").string();
   result.plan_json = (out / "plan.json").string();
   result.jobs_txt = (out / "jobs.txt").string();
+  ReportSources sources;
+  sources.command_line = command_line;
+  // report.html embeds SVG figures: those asked for, else copies drawn into a scratch folder.
+  const auto& formats = plan.eval.plot.formats;
+  const bool svg = std::find(formats.begin(), formats.end(), "svg") != formats.end();
+  const fs::path scratch = out / ".report-figures";
   if (plan.eval.plots && result.failed < result.rows.size()) {
-    result.plots = plotComparison(plan.eval.plot, plan.out_dir);
+    const bool copy = plan.eval.report && !svg;
+    if (copy) {
+      fs::remove_all(scratch);
+      fs::create_directories(scratch);
+    }
+    result.plots = plotComparison(plan.eval.plot, plan.out_dir, copy ? scratch.string() : "");
+    if (result.plots.warning.empty()) {
+      sources.svg_dir = copy ? scratch.string() : plan.out_dir;
+    } else {
+      sources.plot_warning = result.plots.warning;
+    }
+  } else if (plan.eval.plots) {
+    sources.plot_warning = "no run has an evaluation to plot";
   }
+  if (plan.eval.report) {
+    writeReport(plan, result.rows, sources);
+    result.report_html = (out / "report.html").string();
+  }
+  fs::remove_all(scratch);
   return result;
 }
 
@@ -387,7 +412,7 @@ CompareResult runComparison(const CompareOptions& options) {
   std::vector<size_t> all(plan.runs.size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
   executeRuns(plan, all, options.jobs);
-  return tabulate(plan, options.tex);
+  return tabulate(plan, options.tex, options.command_line);
 }
 
 CompareResult collectComparison(const CollectOptions& options) {
@@ -410,7 +435,7 @@ CompareResult collectComparison(const CollectOptions& options) {
     spdlog::info("resume: {} of {} runs to do", missing.size(), plan.runs.size());
     executeRuns(plan, missing, options.jobs);
   }
-  return tabulate(plan, options.tex);
+  return tabulate(plan, options.tex, options.command_line);
 }
 
 }  // namespace hvio::eval

@@ -65,6 +65,7 @@ struct CompareOptions {
   EvalOptions eval;  // frame, align, params, plots; its dataset/run/out fields are set per run
   bool plan_only = false;  // write OUT/plan.json and OUT/jobs.txt, run nothing
   TexOptions tex;
+  std::vector<std::string> command_line;  // the command that asked for it, for report.html
 };
 
 struct CompareResult {
@@ -74,6 +75,7 @@ struct CompareResult {
   std::string compare_md;
   std::string compare_csv;
   std::string compare_tex;
+  std::string report_html;  // empty without
   std::string plan_json;
   std::string jobs_txt;
   PlotResult plots;
@@ -97,6 +99,7 @@ struct CollectOptions {
   int jobs = 1;         // runs at once for resume
   PlotOptions plot;     // the interpreter and script; the formats are the plan's
   TexOptions tex;
+  std::vector<std::string> command_line;  // for report.html
 };
 
 // `hvio compare --collect OUT [--resume]`: the tables (and plots, if planned) of whatever runs

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/version.h"
+#include "eval/process.h"
 #include "eval/report.h"
 #include "io/atomic_file.h"
 #include "io/json.h"
@@ -23,39 +24,6 @@ constexpr int kPlanFormat = 1;
 // What RUN_DIR.failed says from the start of a run until it ends: a run killed with its shell
 // (or its `hvio compare`) leaves it behind.
 constexpr const char* kUnfinished = "started and did not finish (killed?)";
-
-// One word for /bin/sh: single-quoted, a quote inside as '\''.
-std::string shellQuote(const std::string& s) {
-  std::string quoted = "'";
-  for (const char c : s) {
-    if (c == '\'') {
-      quoted += "'\\''";
-    } else {
-      quoted += c;
-    }
-  }
-  return quoted + "'";
-}
-
-std::string shellWords(const std::vector<std::string>& argv) {
-  std::string line;
-  for (const std::string& a : argv) line += (line.empty() ? "" : " ") + shellQuote(a);
-  return line;
-}
-
-std::vector<std::string> evalArgv(const ComparePlan& plan, const PlannedRun& run) {
-  std::vector<std::string> argv = {plan.executable};
-  if (!plan.log_flag.empty()) argv.push_back(plan.log_flag);
-  argv.insert(argv.end(), {"eval", "--dataset", run.dataset_dir, "--run", run.run_dir, "--frame",
-                           toString(plan.eval.frame), "--align", toString(plan.eval.align),
-                           "--max-gap", fmt::format("{}", plan.eval.params.max_gap_s)});
-  if (plan.eval.plots) {
-    argv.insert(argv.end(), {"--plot-format", formatList(plan.eval.plot.formats)});
-  } else {
-    argv.push_back("--no-plots");
-  }
-  return argv;
-}
 
 std::string failurePath(const PlannedRun& run) { return run.run_dir + ".failed"; }
 
@@ -98,6 +66,21 @@ std::vector<std::string> strings(const YAML::Node& parent, const std::string& ke
 
 }  // namespace
 
+std::vector<std::string> evalArgv(const ComparePlan& plan, const PlannedRun& run) {
+  std::vector<std::string> argv = {plan.executable};
+  if (!plan.log_flag.empty()) argv.push_back(plan.log_flag);
+  argv.insert(argv.end(), {"eval", "--dataset", run.dataset_dir, "--run", run.run_dir, "--frame",
+                           toString(plan.eval.frame), "--align", toString(plan.eval.align),
+                           "--max-gap", fmt::format("{}", plan.eval.params.max_gap_s)});
+  if (plan.eval.plots) {
+    argv.insert(argv.end(), {"--plot-format", formatList(plan.eval.plot.formats)});
+  } else {
+    argv.push_back("--no-plots");
+  }
+  if (!plan.eval.report) argv.push_back("--no-report");
+  return argv;
+}
+
 std::vector<std::string> runArgv(const ComparePlan& plan, const PlannedRun& run) {
   std::vector<std::string> argv = {plan.executable};
   if (!plan.log_flag.empty()) argv.push_back(plan.log_flag);
@@ -111,7 +94,7 @@ std::string jobCommand(const ComparePlan& plan, const PlannedRun& run) {
   const std::string failed = shellQuote(failurePath(run));
   const auto step = [&](const std::vector<std::string>& argv, const char* name) {
     return fmt::format("{{ {} || {{ rc=$?; echo \"{} exited with $rc\" > {}; exit $rc; }}; }}",
-                       shellWords(argv), name, failed);
+                       shellCommand(argv), name, failed);
   };
   return fmt::format("rm -rf {0} {1} {0}.partial-* && echo {2} > {1} && {3} && {4} && rm {1}",
                      shellQuote(run.run_dir), failed, shellQuote(kUnfinished),
@@ -130,6 +113,7 @@ void writePlan(const ComparePlan& plan) {
   eval["align"] = toString(plan.eval.align);
   eval["max_gap_s"] = plan.eval.params.max_gap_s;
   eval["plots"] = plan.eval.plots;
+  eval["report"] = plan.eval.report;
   Json& formats = eval["plot_formats"];
   formats = Json::array();
   for (const std::string& f : plan.eval.plot.formats) formats.push(f);
@@ -180,6 +164,7 @@ ComparePlan readPlan(const std::string& out_dir) {
   plan.eval.align = readAlign(eval, path);
   plan.eval.params.max_gap_s = yamlDouble(requireKey(eval, "max_gap_s", path), "max_gap_s", path);
   plan.eval.plots = yamlBool(requireKey(eval, "plots", path), "plots", path);
+  plan.eval.report = yamlBool(requireKey(eval, "report", path), "report", path);
   plan.eval.plot.formats = strings(eval, "plot_formats", path);
   const YAML::Node runs = requireKey(root, "runs", path);
   if (!runs.IsSequence()) throw InputError(path, yamlLine(runs), "runs", "is not an array");

@@ -32,6 +32,8 @@ struct ComparePlan {
 
 // `hvio [-q|-v] run --dataset D --config C --out RUN_DIR [--set ...]` (argv, no shell).
 std::vector<std::string> runArgv(const ComparePlan& plan, const PlannedRun& run);
+// `hvio [-q|-v] eval --dataset D --run RUN_DIR ...` with the plan's evaluation settings (argv).
+std::vector<std::string> evalArgv(const ComparePlan& plan, const PlannedRun& run);
 
 // The jobs.txt line of one run, for /bin/sh: removes what an earlier try left, records the start,
 // runs `hvio run`, then `hvio eval` into RUN_DIR/eval, and removes the record. A step that fails

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eval/compare.h"
+#include "eval/compare_plan.h"
 #include "eval/significance.h"
 
 namespace hvio::eval::table {
@@ -61,6 +62,19 @@ struct ConfigSummary {
 
 // Every config's summary, in first-seen order.
 std::vector<ConfigSummary> summarize(const std::vector<CompareRow>& rows);
+
+// What report.html shows besides the rows and the plan.
+struct ReportSources {
+  std::vector<std::string> command_line;  // the `hvio compare` that made or collected the output
+  std::string svg_dir;                    // the comparison's figures as SVG, empty: none drawn
+  std::string plot_warning;               // why there are no figures
+};
+
+// OUT/report.html (compare_report.cpp): the headline, failed runs with their error, compare.md's
+// tables, the figures per dataset and per config, each config's settings and how they differ
+// from the first config's, and how the output was made.
+void writeReport(const ComparePlan& plan, const std::vector<CompareRow>& rows,
+                 const ReportSources& sources);
 
 // compare.tex (compare_tex.cpp, layout in eval/README.md "LaTeX table").
 void writeTex(std::ostream& out, const std::vector<CompareRow>& rows, const TexOptions& tex);

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/time.h"
+#include "eval/html_report.h"
 #include "eval/report.h"
 #include "eval/run_info.h"
 #include "eval/trajectory.h"
@@ -589,6 +590,10 @@ EvalResult evaluateRun(const EvalOptions& options) {
   if (options.plots) {
     result.plots =
         plotEvaluation(options.plot, staged.path(), in.run ? in.run->path : std::string());
+  }
+  if (options.report) {
+    writeEvalReport(staged.path(), options.command_line, in.run ? in.run->path : std::string());
+    result.report_html = (out / "report.html").string();
   }
   staged.commit();
   for (std::string& file : result.plots.files) file = (out / fs::path(file).filename()).string();

@@ -71,6 +71,8 @@ struct EvalOptions {
   bool plots = true;
   PlotOptions plot;
   EvalParams params;
+  bool report = true;                     // OUT/report.html
+  std::vector<std::string> command_line;  // the command that asked for it, for report.html
 };
 
 struct WindowMetrics {
@@ -114,6 +116,7 @@ struct EvalResult {
   std::string metrics_json;  // path
   std::string errors_csv;    // path
   std::string table_md;      // path
+  std::string report_html;   // path, empty without
   PlotResult plots;
 };
 

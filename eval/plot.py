@@ -2,7 +2,7 @@
 """Plots of hvio's evaluation outputs (run with Debian's /usr/bin/python3, which has matplotlib).
 
   plot.py eval OUT_DIR [--run-json RUN_JSON] [--formats png,pdf,svg]   # errors.csv, metrics.json
-  plot.py compare OUT_DIR [--formats png,pdf,svg]       # compare.csv and each row's eval folder
+  plot.py compare OUT_DIR [--formats png,pdf,svg] [--svg-copy DIR]   # compare.csv, runs' evals
 
 Each figure is written in every format asked for (default png), drawn for a one-column figure of a
 paper (3.5 in wide, 7 pt text; the init-window grid spans two columns, 7.16 in), in the Okabe-Ito
@@ -66,14 +66,26 @@ def read_errors(path):
     return {name: data[:, i] for i, name in enumerate(names)}
 
 
+class Formats(list):
+    """The formats to write; svg_copy: a folder that also gets an SVG of every figure."""
+
+    def __init__(self, names, svg_copy=""):
+        super().__init__(names)
+        self.svg_copy = svg_copy
+
+
 def save(fig, path, formats):
     """Writes the figure as path (its .png name) in each of formats."""
     fig.tight_layout()
     stem = os.path.splitext(path)[0]
-    for fmt in formats:
+    files = ["%s.%s" % (stem, fmt) for fmt in formats]
+    if getattr(formats, "svg_copy", ""):
+        files.append(os.path.join(formats.svg_copy, os.path.basename(stem) + ".svg"))
+    for name in files:
+        fmt = os.path.splitext(name)[1][1:]
         metadata = {"Date": None} if fmt in ("pdf", "svg") else {}
-        fig.savefig("%s.%s" % (stem, fmt), metadata=metadata)
-        print("wrote", "%s.%s" % (stem, fmt))
+        fig.savefig(name, metadata=metadata)
+        print("wrote", name)
     plt.close(fig)
 
 
@@ -368,7 +380,9 @@ def main():
     p = sub.add_parser("compare")
     p.add_argument("out_dir")
     p.add_argument("--formats", type=formats, default=["png"])
+    p.add_argument("--svg-copy", default="", help="also an SVG of every figure into this folder")
     args = parser.parse_args()
+    args.formats = Formats(args.formats, getattr(args, "svg_copy", ""))  # eval has no --svg-copy
     {"eval": cmd_eval, "compare": cmd_compare}[args.command](args)
     return 0
 

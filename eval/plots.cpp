@@ -97,8 +97,11 @@ PlotResult plotEvaluation(const PlotOptions& options, const std::string& out_dir
   return runScript(options, out_dir, args);
 }
 
-PlotResult plotComparison(const PlotOptions& options, const std::string& out_dir) {
-  return runScript(options, out_dir, {"compare", out_dir});
+PlotResult plotComparison(const PlotOptions& options, const std::string& out_dir,
+                          const std::string& svg_dir) {
+  std::vector<std::string> args = {"compare", out_dir};
+  if (!svg_dir.empty()) args.insert(args.end(), {"--svg-copy", svg_dir});
+  return runScript(options, out_dir, args);
 }
 
 }  // namespace hvio::eval

@@ -38,7 +38,9 @@ struct PlotResult {
 // errors and the homography indicator histogram (when run.json has it).
 PlotResult plotEvaluation(const PlotOptions& options, const std::string& out_dir,
                           const std::string& run_json);
-// `plot.py compare OUT_DIR`: init-window box plots per config and error vs time per dataset.
-PlotResult plotComparison(const PlotOptions& options, const std::string& out_dir);
+// `plot.py compare OUT_DIR`: init-window box plots per config and error vs time per dataset;
+// with svg_dir, every figure also as SVG into that folder (for report.html), whatever the formats.
+PlotResult plotComparison(const PlotOptions& options, const std::string& out_dir,
+                          const std::string& svg_dir = "");
 
 }  // namespace hvio::eval

@@ -302,7 +302,48 @@ TEST(Compare, PlotsPerDatasetAndPerConfig) {
   EXPECT_TRUE(fs::exists(dir + "/out/runs/dataset__good/eval/trajectory_top.png"));
 }
 
-TEST(Compare, EveryRunFailingStillWritesTheTables) {
+// report.html: the headline, the failed run with its error, compare.md's tables, the figures
+// embedded (SVG copies, though only PNG was asked for, and none left behind), each config's
+// settings and how the output was made.
+TEST(Compare, ReportHoldsTablesFiguresFailuresAndProvenance) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = tmp.path();
+  test::writeFixture(dir + "/fx");
+  CompareOptions o = options(dir);
+  o.eval.plots = true;
+  o.eval.plot.script = HVIO_PLOT_SCRIPT;
+  o.executable = fakeRun(dir, dir + "/fx/run");
+  o.command_line = {"hvio", "compare", "--caption", "a b"};
+  const CompareResult r = runComparison(o);
+  ASSERT_EQ(r.report_html, dir + "/out/report.html");
+  const std::string html = readAll(r.report_html);
+  EXPECT_NE(html.find("2 runs, <strong class=\"failed\">1 failed</strong>"), std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<li><strong>dataset / bad</strong>: failed: hvio run exited with 3</li>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<th>init RMSE x [m]</th>"), std::string::npos);
+  size_t svgs = 0;
+  for (size_t at = html.find("data:image/svg+xml;base64,"); at != std::string::npos;
+       at = html.find("data:image/svg+xml;base64,", at + 1)) {
+    ++svgs;
+  }
+  EXPECT_EQ(svgs, 3u);  // the box plots, the error overlay and good's indicator
+  EXPECT_FALSE(fs::exists(dir + "/out/.report-figures"));
+  EXPECT_FALSE(fs::exists(dir + "/out/init_boxplots_dataset.svg"));
+  EXPECT_NE(html.find("<code>" + dir +
+                      "/good.yaml</code> <code>--set "
+                      "estimator.pixel_deviation.mode=fixed</code>"),
+            std::string::npos);
+  EXPECT_NE(html.find("No run of it wrote run.json"), std::string::npos);  // bad exits first
+  EXPECT_NE(html.find("\nhvio compare --caption &#39;a b&#39;</pre>"), std::string::npos);
+  EXPECT_NE(html.find("jobs.txt: the command of each of the 2 runs"), std::string::npos);
+
+  o.eval.report = false;
+  EXPECT_EQ(runComparison(o).report_html, "");
+  EXPECT_NE(readAll(dir + "/out/jobs.txt").find(" --no-report"), std::string::npos);
+}
+
+TEST(Compare, EveryRunFailingStillWritesTheTablesAndTheReport) {
   const hvio::test::TempDir tmp;
   const std::string dir = tmp.path();
   test::writeFixture(dir + "/fx");
@@ -312,6 +353,12 @@ TEST(Compare, EveryRunFailingStillWritesTheTables) {
   EXPECT_EQ(r.failed, 2u);
   EXPECT_TRUE(fs::exists(r.compare_csv));
   EXPECT_EQ(readCsv(r.compare_csv).size(), 3u);
+  const std::string html = readAll(r.report_html);
+  EXPECT_NE(html.find("<strong class=\"failed\">every run failed</strong>"), std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<li><strong>dataset / good</strong>: failed: hvio run exited with 1</li>"),
+            std::string::npos)
+      << html;
 }
 
 TEST(Compare, AStaleRunIsNotEvaluatedAfterAFailure) {
@@ -685,7 +732,7 @@ TEST(CompareScaleOut, CollectingWhatIsNotAComparisonIsAnInputError) {
   const std::string head =
       "{\"hvio_compare_plan\": 1, \"out_dir\": \"o\", \"executable\": \"h\", "
       "\"log_flag\": \"\",\n\"eval\": {\"frame\": \"enu\", \"align\": \"posyaw\", "
-      "\"max_gap_s\": 0.25, \"plots\": false, \"plot_formats\": [\"png\"]},\n";
+      "\"max_gap_s\": 0.25, \"plots\": false, \"plot_formats\": [\"png\"], \"report\": true},\n";
   refused(head + "\"runs\": 3}\n", "runs");
   refused(head + "\"runs\": [{\"dataset\": \"d\"}]}\n", "config");
   c.jobs = 0;

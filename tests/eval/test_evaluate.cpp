@@ -478,6 +478,24 @@ TEST(EvaluateOutput, ThePreviousEvalFolderIsReplacedAsAWholeNeverMixed) {
 }
 
 // hvio compare --collect reads the rows back from metrics.json: every metric as evaluated, exactly.
+// Without plots report.html still holds table.md's numbers and the run's config; --no-report
+// leaves it out.
+TEST(EvaluateOutput, ReportWithoutPlotsAndNone) {
+  const hvio::test::TempDir tmp;
+  const std::string dir = fixtureDir(tmp);
+  EvalOptions o = datasetOptions(dir);
+  o.command_line = {"hvio", "eval"};
+  const EvalResult r = evaluateRun(o);
+  ASSERT_EQ(r.report_html, r.out_dir + "/report.html");
+  const std::string html = hvio::test::readText(r.report_html);
+  EXPECT_NE(html.find("<th>RMSE</th>"), std::string::npos) << html;
+  EXPECT_EQ(html.find("<h2>Figures</h2>"), std::string::npos);
+  EXPECT_NE(html.find("\nhvio eval</pre>"), std::string::npos);
+  o.report = false;
+  EXPECT_EQ(evaluateRun(o).report_html, "");
+  EXPECT_FALSE(fs::exists(r.out_dir + "/report.html"));
+}
+
 TEST(EvaluateOutput, MetricsJsonReadsBackExactly) {
   const hvio::test::TempDir tmp;
   const std::string dir = fixtureDir(tmp);
@@ -795,6 +813,15 @@ TEST(EvaluatePlots, EveryFigureInEveryFormatAskedFor) {
   EXPECT_EQ(pdf, 6u);
   EXPECT_EQ(svg, 6u);
   EXPECT_FALSE(fs::exists(r.out_dir + "/errors_position.png"));
+  // report.html embeds the SVGs, every one of them, and table.md's numbers.
+  const std::string html = hvio::test::readText(r.report_html);
+  size_t embedded = 0;
+  for (size_t at = html.find("data:image/svg+xml;base64,"); at != std::string::npos;
+       at = html.find("data:image/svg+xml;base64,", at + 1)) {
+    ++embedded;
+  }
+  EXPECT_EQ(embedded, 6u);
+  EXPECT_NE(html.find("<h2>Evaluation</h2>"), std::string::npos);
 
   for (const std::vector<std::string>& bad :
        {std::vector<std::string>{"bmp"}, std::vector<std::string>{"png", "png"},
