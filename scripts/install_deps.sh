@@ -9,12 +9,14 @@ packages=(
   python3 python3-matplotlib python3-numpy
 )
 
-# --scale-out: also what scripts/test_scale_out.sh needs (a one-node Slurm cluster, GNU parallel).
+# --scale-out: also what scripts/test_scale_out.sh needs (a one-node Slurm cluster, GNU parallel);
+# --reports: what scripts/test_reports.sh needs (headless Chromium, pdflatex with booktabs).
 case "${1:-}" in
   "") ;;
   --scale-out) packages+=(slurm-wlm munge parallel) ;;
+  --reports) packages+=(chromium texlive-latex-recommended) ;;
   *)
-    echo "install_deps.sh: unknown argument '$1' (usage: install_deps.sh [--scale-out])" >&2
+    echo "install_deps.sh: unknown argument '$1' (usage: install_deps.sh [--scale-out|--reports])" >&2
     exit 2
     ;;
 esac
