@@ -40,6 +40,42 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
+// SVG text as the body of a data URI in a double-quoted attribute, a quarter smaller than base64:
+// percent-encoded only what a URL would read otherwise (% and #, escape and fragment; the line
+// breaks and tabs a URL parser drops), & and " as the attribute needs them.
+std::string svgUriText(const std::string& svg) {
+  std::string out;
+  out.reserve(svg.size() + svg.size() / 16);
+  for (const char c : svg) {
+    switch (c) {
+      case '%':
+        out += "%25";
+        break;
+      case '#':
+        out += "%23";
+        break;
+      case '\n':
+        out += "%0A";
+        break;
+      case '\r':
+        out += "%0D";
+        break;
+      case '\t':
+        out += "%09";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
 std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;
@@ -274,11 +310,11 @@ std::string markdownToHtml(const std::string& markdown) {
 std::string figureHtml(const std::string& path, const std::string& caption) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return "";
-  const std::string extension = fs::path(path).extension().string();
-  const std::string type = extension == ".svg" ? "image/svg+xml" : "image/png";
-  return "<figure><img alt=\"" + htmlEscape(caption) + "\" src=\"data:" + type + ";base64," +
-         base64(readFile(path)) + "\"><figcaption>" + htmlEscape(caption) +
-         "</figcaption></figure>\n";
+  const bool svg = fs::path(path).extension() == ".svg";
+  const std::string uri = svg ? "data:image/svg+xml," + svgUriText(readFile(path))
+                              : "data:image/png;base64," + base64(readFile(path));
+  return "<figure><img alt=\"" + htmlEscape(caption) + "\" src=\"" + uri + "\"><figcaption>" +
+         htmlEscape(caption) + "</figcaption></figure>\n";
 }
 
 std::string provenanceHtml(const std::vector<std::string>& argv) {

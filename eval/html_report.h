@@ -17,8 +17,9 @@ std::string htmlEscape(const std::string& text);
 // `backquoted` text as code.
 std::string markdownToHtml(const std::string& markdown);
 
-// A <figure> holding the file (.svg or .png) as a data URI under its caption; "" when the file
-// does not exist.
+// A <figure> holding the file as a data URI under its caption: an .svg as its text (the few
+// characters a URL would misread percent-encoded), a .png in base64; "" when the file does not
+// exist.
 std::string figureHtml(const std::string& path, const std::string& caption);
 
 // The section that says what made the page: the command (argv, empty: not known) and the folder

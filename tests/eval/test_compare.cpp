@@ -323,8 +323,8 @@ TEST(Compare, ReportHoldsTablesFiguresFailuresAndProvenance) {
             std::string::npos);
   EXPECT_NE(html.find("<th>init RMSE x [m]</th>"), std::string::npos);
   size_t svgs = 0;
-  for (size_t at = html.find("data:image/svg+xml;base64,"); at != std::string::npos;
-       at = html.find("data:image/svg+xml;base64,", at + 1)) {
+  for (size_t at = html.find("data:image/svg+xml,"); at != std::string::npos;
+       at = html.find("data:image/svg+xml,", at + 1)) {
     ++svgs;
   }
   EXPECT_EQ(svgs, 3u);  // the box plots, the error overlay and good's indicator

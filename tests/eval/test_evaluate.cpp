@@ -816,8 +816,8 @@ TEST(EvaluatePlots, EveryFigureInEveryFormatAskedFor) {
   // report.html embeds the SVGs, every one of them, and table.md's numbers.
   const std::string html = hvio::test::readText(r.report_html);
   size_t embedded = 0;
-  for (size_t at = html.find("data:image/svg+xml;base64,"); at != std::string::npos;
-       at = html.find("data:image/svg+xml;base64,", at + 1)) {
+  for (size_t at = html.find("data:image/svg+xml,"); at != std::string::npos;
+       at = html.find("data:image/svg+xml,", at + 1)) {
     ++embedded;
   }
   EXPECT_EQ(embedded, 6u);

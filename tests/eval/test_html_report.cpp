@@ -38,10 +38,11 @@ TEST(HtmlReport, MarkdownTablesBecomeSortableTables) {
 
 TEST(HtmlReport, FigureIsADataUriOfTheFile) {
   const hvio::test::TempDir tmp;
-  std::ofstream(tmp.path() + "/a.svg") << "Man";
+  std::ofstream(tmp.path() + "/a.svg") << "<svg id=\"a\">\n50% #a</svg>";
   std::ofstream(tmp.path() + "/b.png") << "Ma";
   EXPECT_NE(figureHtml(tmp.path() + "/a.svg", "x & y")
-                .find("<img alt=\"x &amp; y\" src=\"data:image/svg+xml;base64,TWFu\">"),
+                .find("<img alt=\"x &amp; y\" src=\"data:image/svg+xml,<svg id=&quot;a&quot;>"
+                      "%0A50%25 %23a</svg>\">"),
             std::string::npos);
   EXPECT_NE(figureHtml(tmp.path() + "/b.png", "b").find("src=\"data:image/png;base64,TWE=\""),
             std::string::npos);
