@@ -65,7 +65,16 @@ echo "test_scale_out: --jobs 2: 4 runs in $(elapsed "$t0" "$t1") s"
 [ "$(wc -l < "$out/jobs.txt")" -eq 4 ] || fail "jobs.txt has not 4 lines"
 eval "$(bash scripts/slurm/local_cluster.sh start "$cluster")"
 t0=$(seconds)
-bash scripts/slurm/compare_array.sh "$out" --limit 2 --wait || fail "Slurm collect job failed (logs in $out/slurm)"
+slurm_logs() {  # what a failed Slurm step leaves, for the CI log
+  for f in "$out"/slurm/*.log "$cluster"/slurmctld.log "$cluster"/slurmd.log; do
+    [ -f "$f" ] && { echo "--- $f"; tail -n 20 "$f"; }
+  done
+  squeue 2>&1 | tail -n 5
+}
+bash scripts/slurm/compare_array.sh "$out" --limit 2 --wait || {
+  slurm_logs >&2
+  fail "Slurm collect job failed (logs above)"
+}
 t1=$(seconds)
 bash scripts/slurm/local_cluster.sh stop "$cluster"
 [ -f "$out/slurm/run_4.log" ] || fail "no log of task 4"
@@ -89,7 +98,8 @@ bash -c "$line" > "$work/killed.log" 2>&1 &
 shell=$!
 pid=""
 for _ in $(seq 100); do
-  pid=$(pgrep -f -- " run --dataset .* --out $run_dir( |$)" | head -n 1) && break
+  # The hvio process itself (its command line starts with the binary), not the shell running the line.
+  pid=$(pgrep -f -- "^$hvio( -[qv])? run --dataset .* --out $run_dir( |$)" | head -n 1) && break
   sleep 0.05
 done
 [ -n "$pid" ] || fail "the run did not start"

@@ -68,11 +68,29 @@ job=$(sbatch --parsable --job-name=hvio-collect --dependency="afterany:$array" \
 job=${job%%;*}
 echo "collect: job $job, log $out/slurm/collect.log"
 [ "$wait" -eq 1 ] || exit 0
-# sbatch --wait polls ever more slowly (up to 32 s apart); this asks twice a second.
-while squeue -h -j "$job" 2>/dev/null | grep -q .; do sleep 0.5; done
-code=$(scontrol show job "$job" 2>/dev/null | sed -n 's/.* ExitCode=\([0-9]*\):.*/\1/p')
-if [ -z "$code" ]; then
-  echo "compare_array.sh: the state of collect job $job is not known (see its log)" >&2
+# sbatch --wait polls ever more slowly (up to 32 s apart); this asks twice a second until the
+# collect job has ended. A query the controller does not answer (a busy or just started
+# slurmctld) is asked again; 120 unanswered in a row (a minute) are an error.
+unanswered=0
+while :; do
+  info=$(scontrol show job "$job" 2>/dev/null || true)
+  state=$(sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' <<<"$info")
+  case $state in
+    "")
+      unanswered=$((unanswered + 1))
+      if [ $unanswered -ge 120 ]; then
+        echo "compare_array.sh: slurmctld does not say how collect job $job is (see its log)" >&2
+        exit 1
+      fi
+      ;;
+    PENDING | CONFIGURING | RUNNING | COMPLETING | SUSPENDED | REQUEUED | RESIZING) unanswered=0 ;;
+    *) break ;;
+  esac
+  sleep 0.5
+done
+code=$(sed -n 's/.* ExitCode=\([0-9]*\):.*/\1/p' <<<"$info")
+if [ "$state" != COMPLETED ] && [ "${code:-0}" -eq 0 ]; then
+  echo "compare_array.sh: collect job $job ended $state" >&2
   exit 1
 fi
-exit "$code"
+exit "${code:-1}"
