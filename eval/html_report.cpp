@@ -41,8 +41,8 @@ std::string base64(const std::string& bytes) {
 }
 
 // SVG text as the body of a data URI in a double-quoted attribute, a quarter smaller than base64:
-// percent-encoded only what a URL would read otherwise (% and #, escape and fragment; the line
-// breaks and tabs a URL parser drops), & and " as the attribute needs them.
+// percent-encoded only what a URL would read otherwise (% and #, escape and fragment), line breaks
+// and tabs (which a URL parser drops) as spaces, & and " as the attribute needs them.
 std::string svgUriText(const std::string& svg) {
   std::string out;
   out.reserve(svg.size() + svg.size() / 16);
@@ -55,13 +55,9 @@ std::string svgUriText(const std::string& svg) {
         out += "%23";
         break;
       case '\n':
-        out += "%0A";
-        break;
       case '\r':
-        out += "%0D";
-        break;
       case '\t':
-        out += "%09";
+        out += ' ';  // as SVG reads white space outside xml:space="preserve"; a URL drops these
         break;
       case '&':
         out += "&amp;";

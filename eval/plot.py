@@ -15,6 +15,7 @@ back end's pixel deviations and whitened residuals per solve (features.csv besid
 """
 import argparse
 import csv
+import io
 import json
 import os
 import re
@@ -83,10 +84,27 @@ def save(fig, path, formats):
         files.append(os.path.join(formats.svg_copy, os.path.basename(stem) + ".svg"))
     for name in files:
         fmt = os.path.splitext(name)[1][1:]
-        metadata = {"Date": None} if fmt in ("pdf", "svg") else {}
-        fig.savefig(name, metadata=metadata)
+        if fmt == "svg":
+            write_svg(fig, name)
+        else:
+            fig.savefig(name, metadata={"Date": None} if fmt == "pdf" else {})
         print("wrote", name)
     plt.close(fig)
+
+
+SVG_COORDINATE = re.compile(r"(-?\d+\.\d\d)\d+")
+
+
+def write_svg(fig, name):
+    """The figure as SVG with its path and position coordinates to 0.01 pt (matplotlib writes 6
+    decimals): a quarter smaller, the same to the eye at any zoom. Text is left as drawn."""
+    buffer = io.StringIO()
+    fig.savefig(buffer, format="svg", metadata={"Date": None})
+    svg = re.sub(r' d="[^"]*"', lambda m: SVG_COORDINATE.sub(r"\1", m.group(0)),
+                 buffer.getvalue())
+    svg = re.sub(r' (x|y)="(-?\d+\.\d\d)\d+"', r' \1="\2"', svg)
+    with open(name, "w", encoding="utf-8") as f:
+        f.write(svg)
 
 
 def label(frame, i):
@@ -339,7 +357,7 @@ def plot_boxes(out_dir, dataset, runs, colors, formats):
 
 
 def plot_overlay(out_dir, dataset, runs, colors, formats):
-    """Fig. 10: position error per axis over time, one line per config, dashed RMSE."""
+    """Fig. 10: position error per axis over time, one line and a dashed RMSE per config."""
     frame = runs[0][2]["frame"]
     fig, axs = plt.subplots(3, 1, figsize=(ONE_COLUMN_IN, 3.8), sharex=True)
     for i, ax in enumerate(axs):
@@ -348,11 +366,14 @@ def plot_overlay(out_dir, dataset, runs, colors, formats):
             color = colors[name]
             r = m["long_term"]["ate_rmse_m"][c]
             ax.plot(e["t"], e["e_" + c], color=color, lw=1.0, label=name)
-            ax.axhline(r, color=color, ls="--", lw=1.0, label="%s RMSE %.3g m" % (name, r))
+            ax.axhline(r, color=color, ls="--", lw=1.0)
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_ylabel("e_%s [m] (%s)" % (c, AXES[frame][i]))
         ax.grid(True, alpha=0.3)
-    axs[0].legend(loc="upper left", ncol=2)
+    # Above the plots, out of the curves' way, however many configs there are; each config's
+    # RMSE per axis is its dashed line (and compare.md's number).
+    axs[0].legend(loc="lower left", bbox_to_anchor=(0.0, 1.02), ncol=3, borderaxespad=0.0,
+                  frameon=False, handlelength=1.5, columnspacing=1.0)
     axs[-1].set_xlabel("time from start [s]")
     fig.suptitle("Position error on %s" % dataset)
     save(fig, os.path.join(out_dir, "errors_position_%s.png" % dataset), formats)

@@ -42,7 +42,7 @@ TEST(HtmlReport, FigureIsADataUriOfTheFile) {
   std::ofstream(tmp.path() + "/b.png") << "Ma";
   EXPECT_NE(figureHtml(tmp.path() + "/a.svg", "x & y")
                 .find("<img alt=\"x &amp; y\" src=\"data:image/svg+xml,<svg id=&quot;a&quot;>"
-                      "%0A50%25 %23a</svg>\">"),
+                      " 50%25 %23a</svg>\">"),
             std::string::npos);
   EXPECT_NE(figureHtml(tmp.path() + "/b.png", "b").find("src=\"data:image/png;base64,TWE=\""),
             std::string::npos);
