@@ -63,7 +63,9 @@ echo "test_scale_out: --jobs 2: 4 runs in $(elapsed "$t0" "$t1") s"
 # Slurm: plan, submit the array and the collect, wait for the collect.
 "$hvio" -q "${compare[@]}" --plan-only >/dev/null
 [ "$(wc -l < "$out/jobs.txt")" -eq 4 ] || fail "jobs.txt has not 4 lines"
-eval "$(bash scripts/slurm/local_cluster.sh start "$cluster")"
+cluster_env=$(bash scripts/slurm/local_cluster.sh start "$cluster") ||
+  fail "the one-node Slurm cluster did not start (logs in $cluster)"
+eval "$cluster_env"
 t0=$(seconds)
 slurm_logs() {  # what a failed Slurm step leaves, for the CI log
   for f in "$out"/slurm/*.log "$cluster"/slurmctld.log "$cluster"/slurmd.log; do

@@ -4,7 +4,9 @@
 #   scripts/slurm/local_cluster.sh start DIR   # prints the export line for SLURM_CONF
 #   scripts/slurm/local_cluster.sh stop DIR
 # Needs root and Debian's slurm-wlm and munge packages. The node is this host, with the CPUs
-# and memory that `slurmd -C` reports. Nothing outside DIR is changed except munged's socket.
+# and memory that `slurmd -C` reports. Nothing outside DIR is changed except /run/munge (munged's
+# socket, and its pid, log and seed files, there because munged runs as the munge user, who may
+# not reach DIR: mktemp -d makes folders only their owner can enter).
 set -euo pipefail
 action=${1:-}
 dir=${2:-}
@@ -24,13 +26,14 @@ stop() {
   done
   if [ -f "$dir/munged.pid" ]; then
     kill "$(cat "$dir/munged.pid")" 2>/dev/null || true
-    rm -f "$dir/munged.pid"
+    rm -f "$dir/munged.pid" /run/munge/hvio-munged.pid /run/munge/hvio-munged.seed
+    if [ -f /run/munge/hvio-munged.log ]; then mv /run/munge/hvio-munged.log "$dir/munged.log"; fi
   fi
 }
 
 case "$action" in
   start)
-    mkdir -p "$dir/state" "$dir/spool" "$dir/munge"
+    mkdir -p "$dir/state" "$dir/spool"
     dir=$(cd "$dir" && pwd)
     node=$(slurmd -C | head -n 1)
     host=$(hostname -s)
@@ -62,10 +65,10 @@ CONF
     if ! munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
       [ -f /etc/munge/munge.key ] || mungekey --create
       mkdir -p /run/munge
-      chown munge:munge /run/munge "$dir/munge"
-      runuser -u munge -- munged --pid-file="$dir/munge/munged.pid" \
-        --log-file="$dir/munge/munged.log" --seed-file="$dir/munge/munged.seed"
-      cp "$dir/munge/munged.pid" "$dir/munged.pid"
+      chown munge:munge /run/munge
+      runuser -u munge -- munged --pid-file=/run/munge/hvio-munged.pid \
+        --log-file=/run/munge/hvio-munged.log --seed-file=/run/munge/hvio-munged.seed
+      cp /run/munge/hvio-munged.pid "$dir/munged.pid"
     fi
     slurmctld -f "$dir/slurm.conf"
     slurmd -f "$dir/slurm.conf"
