@@ -26,6 +26,8 @@ constexpr int kPlanFormat = 1;
 constexpr const char* kUnfinished = "started and did not finish (killed?)";
 
 std::string failurePath(const PlannedRun& run) { return run.run_dir + ".failed"; }
+// Where `hvio run --error-file` puts its error message when it fails.
+std::string errorPath(const PlannedRun& run) { return run.run_dir + ".error"; }
 
 // "hvio run exited with 137" -> "... 137 (killed by signal 9, Killed)": the shell reports a
 // child killed by signal N as 128 + N.
@@ -87,6 +89,7 @@ std::vector<std::string> runArgv(const ComparePlan& plan, const PlannedRun& run)
   argv.insert(argv.end(), {"run", "--dataset", run.dataset_dir, "--config", run.config_file,
                            "--out", run.run_dir});
   for (const std::string& s : run.overrides) argv.insert(argv.end(), {"--set", s});
+  argv.insert(argv.end(), {"--error-file", errorPath(run)});
   return argv;
 }
 
@@ -185,6 +188,7 @@ void clearRun(const PlannedRun& run) {
   std::error_code ec;
   fs::remove_all(run.run_dir, ec);
   fs::remove(failurePath(run), ec);
+  fs::remove(errorPath(run), ec);
   for (const fs::path& p : stagingFolders(run)) fs::remove_all(p, ec);
 }
 
@@ -225,6 +229,13 @@ CompareRow collectRow(const PlannedRun& run) {
     std::getline(in, line);
     row.failure =
         line.empty() ? "failed (" + failurePath(run) + " is empty)" : describeFailure(line);
+    // The message of a run that failed by itself (not one that was killed).
+    std::ifstream error(errorPath(run));
+    std::string message;
+    if (line.rfind("hvio run exited with", 0) == 0 && std::getline(error, message) &&
+        !message.empty()) {
+      row.failure += ": " + message;
+    }
   } else if (fs::is_directory(run.run_dir)) {
     row.failure = "hvio run finished and was not evaluated";
   } else {

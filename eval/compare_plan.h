@@ -30,7 +30,8 @@ struct ComparePlan {
   std::vector<PlannedRun> runs;
 };
 
-// `hvio [-q|-v] run --dataset D --config C --out RUN_DIR [--set ...]` (argv, no shell).
+// `hvio [-q|-v] run --dataset D --config C --out RUN_DIR [--set ...] --error-file RUN_DIR.error`
+// (argv, no shell).
 std::vector<std::string> runArgv(const ComparePlan& plan, const PlannedRun& run);
 // `hvio [-q|-v] eval --dataset D --run RUN_DIR ...` with the plan's evaluation settings (argv).
 std::vector<std::string> evalArgv(const ComparePlan& plan, const PlannedRun& run);
@@ -48,7 +49,8 @@ void writePlan(const ComparePlan& plan);
 // plan, or lacks a field.
 ComparePlan readPlan(const std::string& out_dir);
 
-// Removes a run's output, its staging folders and its failure record, before it is run again.
+// Removes a run's output, its staging folders, its failure record and error message, before it
+// is run again.
 void clearRun(const PlannedRun& run);
 
 // The record of a run's outcome, RUN_DIR.failed (one line), as the jobs.txt line keeps it: set
@@ -60,7 +62,8 @@ void recordSuccess(const PlannedRun& run);
 
 // The row of a planned run from what is on disk: its metrics from RUN_DIR/eval/metrics.json,
 // else why there are none: the record (an exit status above 128 named as the signal that killed
-// the step), a run that was not evaluated, or a run that never started.
+// the step) with the run's own error message when it left one, a run that was not evaluated, or
+// a run that never started.
 CompareRow collectRow(const PlannedRun& run);
 
 }  // namespace hvio::eval

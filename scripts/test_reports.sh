@@ -43,7 +43,8 @@ status=0
 [ $status -eq 1 ] || fail "hvio compare with two failing runs exited $status, not 1"
 /usr/bin/python3 scripts/check_report.py "$work/compare/report.html" --min-images 3 \
   --screenshot "$artifacts/report_compare.png" --expect "Failed runs" \
-  --expect "damaged / paper: failed:" --expect "How it was made" \
+  --expect "damaged / paper: failed: hvio run exited with 2: " --expect "no IMU samples" \
+  --expect "How it was made" \
   || fail "compare report.html (screenshot in $artifacts)"
 /usr/bin/python3 scripts/check_report.py "$work/compare/runs/takeoff__paper/eval/report.html" \
   --min-images 5 --screenshot "$artifacts/report_eval.png" --expect "init window" \

@@ -71,7 +71,11 @@ TEST(Cli, CompareWithAFailingRunExitsOneAndWritesTheTable) {
   EXPECT_EQ(hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/a.yaml", "--out",
                   dir + "/cmp", "--no-plots"}),
             1);
-  EXPECT_TRUE(fs::exists(dir + "/cmp/compare.csv"));
+  // The row says how the run failed, with the run's own message (hvio run --error-file).
+  std::stringstream csv;
+  csv << std::ifstream(dir + "/cmp/compare.csv").rdbuf();
+  EXPECT_NE(csv.str().find("hvio run exited with 2: " + dir + "/dataset"), std::string::npos)
+      << csv.str();
   EXPECT_EQ(hvio({"compare", "--dataset", dir + "/dataset", "--config", dir + "/missing.yaml",
                   "--out", dir + "/cmp"}),
             2);

@@ -487,7 +487,7 @@ TEST(Compare, ASweepRunsEveryConfigPerValue) {
   const std::string calls = readAll(dir + "/calls.txt");
   EXPECT_NE(calls.find("--set estimator.pixel_deviation.mode=fixed --set "
                        "estimator.init.start_height_m=0.5 --set "
-                       "estimator.pixel_deviation.fixed_px=1\n"),
+                       "estimator.pixel_deviation.fixed_px=1 --error-file "),
             std::string::npos)
       << calls;
   // The config with --set, then once per swept value.
