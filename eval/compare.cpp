@@ -285,6 +285,11 @@ CompareResult tabulate(const ComparePlan& plan, const TexOptions& tex,
   return result;
 }
 
+void checkJobs(int jobs) {
+  if (jobs < 1)
+    throw InputError("--jobs", 0, "--jobs", fmt::format("must be at least 1, not {}", jobs));
+}
+
 // Every config with --set, then with each swept value, as its run will load it, so that a bad
 // config or sweep stops the comparison before its first run. A sweep's value is checked on its
 // own (the keys of several sweeps are distinct, their values independent).
@@ -356,10 +361,7 @@ CompareResult runComparison(const CompareOptions& options) {
   if (options.configs.empty()) throw InputError("--config", 0, "--config", "at least one needed");
   if (options.out_dir.empty()) throw InputError("--out", 0, "--out", "required");
   if (options.eval.plots) checkPlotFormats(options.eval.plot.formats);
-  if (options.jobs < 1) {
-    throw InputError("--jobs", 0, "--jobs",
-                     "must be at least 1, not " + std::to_string(options.jobs));
-  }
+  checkJobs(options.jobs);
   for (const std::string& c : options.configs) {
     if (!fs::is_regular_file(c)) throw InputError(c, 0, "--config", "config file does not exist");
   }
@@ -416,10 +418,7 @@ CompareResult runComparison(const CompareOptions& options) {
 }
 
 CompareResult collectComparison(const CollectOptions& options) {
-  if (options.jobs < 1) {
-    throw InputError("--jobs", 0, "--jobs",
-                     "must be at least 1, not " + std::to_string(options.jobs));
-  }
+  checkJobs(options.jobs);
   if (!fs::is_directory(options.out_dir)) {
     throw InputError(options.out_dir, 0, "--collect", "folder does not exist");
   }

@@ -99,9 +99,10 @@ std::string jobCommand(const ComparePlan& plan, const PlannedRun& run) {
     return fmt::format("{{ {} || {{ rc=$?; echo \"{} exited with $rc\" > {}; exit $rc; }}; }}",
                        shellCommand(argv), name, failed);
   };
-  return fmt::format("rm -rf {0} {1} {0}.partial-* && echo {2} > {1} && {3} && {4} && rm {1}",
+  return fmt::format("rm -rf {0} {1} {5} {0}.partial-* && echo {2} > {1} && {3} && {4} && rm {1}",
                      shellQuote(run.run_dir), failed, shellQuote(kUnfinished),
-                     step(runArgv(plan, run), "hvio run"), step(evalArgv(plan, run), "hvio eval"));
+                     step(runArgv(plan, run), "hvio run"), step(evalArgv(plan, run), "hvio eval"),
+                     shellQuote(errorPath(run)));
 }
 
 void writePlan(const ComparePlan& plan) {

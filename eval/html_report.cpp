@@ -3,7 +3,6 @@
 #include <sys/utsname.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -377,7 +376,7 @@ void writeEvalReport(const std::string& dir, const std::vector<std::string>& com
     figures += figureHtml(fs::exists(svg) ? svg : png, caption);
   }
   if (!figures.empty()) body += "<h2>Figures</h2>\n" + figures;
-  const auto settings = run_json.empty() ? decltype(runConfig("")){} : runConfig(run_json);
+  const auto settings = runConfig(run_json);  // empty without run.json
   if (!settings.empty()) {
     body += "<h2>Config</h2>\n<details><summary>every setting of the run (" +
             std::to_string(settings.size()) + ")</summary>\n" + settingsHtml(settings) +

@@ -80,7 +80,7 @@ def save(fig, path, formats):
     fig.tight_layout()
     stem = os.path.splitext(path)[0]
     files = ["%s.%s" % (stem, fmt) for fmt in formats]
-    if getattr(formats, "svg_copy", ""):
+    if formats.svg_copy:
         files.append(os.path.join(formats.svg_copy, os.path.basename(stem) + ".svg"))
     for name in files:
         fmt = os.path.splitext(name)[1][1:]

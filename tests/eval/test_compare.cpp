@@ -328,6 +328,10 @@ TEST(Compare, ReportHoldsTablesFiguresFailuresAndProvenance) {
     ++svgs;
   }
   EXPECT_EQ(svgs, 3u);  // the box plots, the error overlay and good's indicator
+  // Self-contained: no script, style or image is fetched.
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("href=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir + "/out/.report-figures"));
   EXPECT_FALSE(fs::exists(dir + "/out/init_boxplots_dataset.svg"));
   EXPECT_NE(html.find("<code>" + dir +
@@ -735,8 +739,14 @@ TEST(CompareScaleOut, CollectingWhatIsNotAComparisonIsAnInputError) {
       "\"max_gap_s\": 0.25, \"plots\": false, \"plot_formats\": [\"png\"], \"report\": true},\n";
   refused(head + "\"runs\": 3}\n", "runs");
   refused(head + "\"runs\": [{\"dataset\": \"d\"}]}\n", "config");
+  std::ofstream(dir + "/plan.json") << head << "\"runs\": []}\n";
   c.jobs = 0;
-  EXPECT_THROW(collectComparison(c), InputError);
+  try {
+    collectComparison(c);
+    ADD_FAILURE() << "--jobs 0 collected";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "--jobs");
+  }
 }
 
 }  // namespace

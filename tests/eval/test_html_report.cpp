@@ -69,7 +69,7 @@ TEST(HtmlReport, RunConfigIsFlattenedAndSorted) {
   EXPECT_TRUE(runConfig(tmp.path() + "/bad.json").empty());
 }
 
-TEST(HtmlReport, PageHoldsTheProvenanceAndNothingFromOutside) {
+TEST(HtmlReport, PageHoldsTheProvenance) {
   const hvio::test::TempDir tmp;
   const std::string path = tmp.path() + "/report.html";
   writeHtmlPage(path, "T <1>", provenanceHtml({"hvio", "eval", "--run", "a b"}));
@@ -81,10 +81,6 @@ TEST(HtmlReport, PageHoldsTheProvenanceAndNothingFromOutside) {
   EXPECT_NE(html.find(std::string(kVersion) + " (git " + gitRevision() + ")"), std::string::npos);
   EXPECT_NE(html.find(" UTC</td>"), std::string::npos);
   EXPECT_NE(html.find("cores"), std::string::npos);
-  // Self-contained: no script, style or image is fetched.
-  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
-  EXPECT_EQ(html.find("href=\"http"), std::string::npos);
-  EXPECT_EQ(html.find("<link"), std::string::npos);
 }
 
 }  // namespace
