@@ -184,9 +184,10 @@ void Pipeline::addToInitWindow(const frontend::FrameFeatures& features, const Na
   frame.t_ns = features.t_ns;
   frame.features = features;
   frame.state = state;
-  frame.w_b_radps = previous_frame_t_ns_ && imu_buffer_.covers(*previous_frame_t_ns_, frame.t_ns)
-                        ? imu_buffer_.meanRateRadps(*previous_frame_t_ns_, frame.t_ns)
-                        : imu_buffer_.at(frame.t_ns).w_b_radps;
+  if (previous_frame_t_ns_ && imu_buffer_.covers(*previous_frame_t_ns_, frame.t_ns)) {
+    frame.imu_over_feature_interval = std::make_shared<imu::Preintegration>(
+        imu_buffer_.integrate(*previous_frame_t_ns_, frame.t_ns, biasOf(state), calibration_.imu));
+  }
   if (!init_window_.empty()) {
     frame.imu_from_previous = std::make_shared<imu::Preintegration>(imu_buffer_.integrate(
         init_window_.back().t_ns, frame.t_ns, biasOf(state), calibration_.imu));

@@ -54,7 +54,7 @@ Mat3 gyroRotation(const WindowFrame& i, const WindowFrame& j, const SE3& T_b_c) 
 }  // namespace
 
 InitResult initializeHomography(const InitParams& params, const std::vector<WindowFrame>& window,
-                                const Calibration& calibration) {
+                                const Calibration& calibration, const Vec3& g_w) {
   const SE3& T_b_c = calibration.cam0.T_b_c;
   const double focal_px = calibration.cam0.model.fu();
   InitResult result;
@@ -160,16 +160,22 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
   std::vector<Vec3> v_w_b;
   for (size_t k = 0; k < window.size(); ++k) {
     std::vector<FeatureVelocity> features;
-    for (const frontend::FeatureObservation& f : window[k].features.features) {
+    for (const frontend::FeatureObservation& obs : window[k].features.features) {
       // A feature seen for the first time has no measured velocity.
-      if (f.age > 1) features.push_back({f.xy, f.velocity_xy_per_s});
+      if (obs.age > 1) features.push_back({obs.xy, obs.velocity_xy_per_s});
     }
-    const MotionFieldFrame frame{T_w_b[k], T_b_c, window[k].w_b_radps - bias_gyro, planes[k].n_c,
-                                 planes[k].d_m};
-    const auto v =
-        solveVelocity(frame, features, window[k].state.v_w_b,
-                      params.velocity_huber_px_per_s / focal_px, params.min_velocity_features);
-    // Too few tracked features for the motion field: keep the IMU-only velocity.
+    const WindowFrame& f = window[k];
+    std::optional<Vec3> v;
+    if (f.imu_over_feature_interval) {
+      const imu::Preintegration& interval = *f.imu_over_feature_interval;
+      const MotionFieldFrame end{T_w_b[k], T_b_c, Vec3::Zero(), planes[k].n_c, planes[k].d_m};
+      v = solveVelocityOverInterval(end, interval.corrected({bias_gyro, f.state.bias_accel_mps2}),
+                                    interval.dtSeconds(), g_w, features, f.state.v_w_b,
+                                    params.velocity_huber_px_per_s / focal_px,
+                                    params.min_velocity_features);
+    }
+    // Too few tracked features for the motion field, or no IMU over their interval: keep the
+    // IMU-only velocity.
     if (!v) ++result.imu_velocity_frames;
     v_w_b.push_back(v ? *v : window[k].state.v_w_b);
   }

@@ -41,7 +41,7 @@ void setStates(const std::vector<WindowFrame>& window, const std::vector<SE3>& T
 }
 
 InitResult initialize(const InitParams& params, const std::vector<WindowFrame>& window,
-                      const Calibration& calibration, [[maybe_unused]] const Vec3& g_w) {
+                      const Calibration& calibration, const Vec3& g_w) {
   if (window.size() < 2) {
     throw std::invalid_argument("initialize: the window needs at least two keyframes, got " +
                                 std::to_string(window.size()));
@@ -58,7 +58,7 @@ InitResult initialize(const InitParams& params, const std::vector<WindowFrame>& 
   }
   try {
     return params.method == InitMethod::kHomography
-               ? initializeHomography(params, window, calibration)
+               ? initializeHomography(params, window, calibration, g_w)
                : initializePnp(params, window, calibration);
   } catch (const cv::Exception& e) {
     // OpenCV rejects degenerate input (collinear or repeated points, a singular H) by throwing:

@@ -36,15 +36,17 @@ struct InitResult {
   int homography_inliers = 0;                // summed over the keyframe pairs
   std::vector<double> homography_indicator;  // eq. 21 of every inlier, normalized units
   // Homography: keyframes whose velocity stayed the IMU-only one (fewer than
-  // params.min_velocity_features tracked features for the motion field).
+  // params.min_velocity_features tracked features for the motion field, or no IMU over their
+  // velocity interval).
   int imu_velocity_frames = 0;
 };
 
 // Dispatches on params.method. `window`: consecutive keyframes, oldest first, at least two, each
 // after the first with imu_from_previous set, times increasing; otherwise throws
 // std::invalid_argument (a programming error). Ordinary data never throws: a failure is
-// success = false with the reason. g_w: world gravity (0, 0, -g); neither method needs it (the
-// accelerometer bias is left to the back end, as in VINS-Fusion's stereo initialization).
+// success = false with the reason. g_w: world gravity (0, 0, -g), for the mean velocity over a
+// feature-velocity interval (the accelerometer bias is left to the back end, as in VINS-Fusion's
+// stereo initialization).
 InitResult initialize(const InitParams& params, const std::vector<WindowFrame>& window,
                       const Calibration& calibration, const Vec3& g_w);
 

@@ -12,7 +12,7 @@ namespace hvio::init {
 
 // Paper III.B-E: homography chain, PnP scale, gyroscope bias, motion-field velocities.
 InitResult initializeHomography(const InitParams& params, const std::vector<WindowFrame>& window,
-                                const Calibration& calibration);
+                                const Calibration& calibration, const Vec3& g_w);
 
 // VINS-Fusion's stereo initialization: PnP chain on stereo-triangulated points, gyroscope bias,
 // IMU-propagated velocities.

@@ -52,4 +52,37 @@ std::optional<Vec3> solveVelocity(const MotionFieldFrame& frame,
   return v_w_b;
 }
 
+std::optional<Vec3> solveVelocityOverInterval(const MotionFieldFrame& end,
+                                              const imu::PreintegratedDeltas& interval, double dt_s,
+                                              const Vec3& g_w,
+                                              const std::vector<FeatureVelocity>& features,
+                                              const Vec3& v_init, double huber, int min_features) {
+  const Vec3 log_q_bp_b = logQuat(interval.q_i_j);
+  const Quat q_w_b = end.T_w_b.quat();
+  const Vec3 c_mean = -0.5 * dt_s * g_w +
+                      q_w_b * interval.q_i_j.conjugate() * (interval.p_i_j / dt_s - interval.v_i_j);
+  const Quat q_w_b_mid = q_w_b * expQuat(-0.5 * log_q_bp_b);
+  const SE3 T_w_c_end = end.T_w_b * end.T_b_c;
+  const Vec3 n_w = T_w_c_end.rotation() * end.n_c;
+  std::vector<FeatureVelocity> at_midpoint;
+  for (const FeatureVelocity& f : features) {
+    at_midpoint.push_back({f.xy - 0.5 * dt_s * f.velocity_xy_per_s, f.velocity_xy_per_s});
+  }
+  // The midpoint's position depends on the unknown velocity, through the plane distance only
+  // (a few percent of it): solved twice, the second time at the first solution's midpoint.
+  Vec3 v_mean = v_init + c_mean;
+  for (int pass = 0; pass < 2; ++pass) {
+    MotionFieldFrame mid = end;
+    mid.T_w_b = SE3(q_w_b_mid, end.T_w_b.translation() - 0.5 * dt_s * v_mean);
+    mid.w_b_radps = log_q_bp_b / dt_s;
+    const SE3 T_w_c_mid = mid.T_w_b * end.T_b_c;
+    mid.n_c = T_w_c_mid.rotation().transpose() * n_w;
+    mid.d_m = end.d_m + n_w.dot(T_w_c_end.translation() - T_w_c_mid.translation());
+    const auto v = solveVelocity(mid, at_midpoint, v_mean, huber, min_features);
+    if (!v) return std::nullopt;
+    v_mean = *v;
+  }
+  return Vec3(v_mean - c_mean);
+}
+
 }  // namespace hvio::init

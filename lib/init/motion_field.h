@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/lie.h"
+#include "imu/preintegration.h"
 
 namespace hvio::init {
 
@@ -35,5 +36,21 @@ std::optional<Vec2> predictedFeatureVelocity(const MotionFieldFrame& frame, cons
 std::optional<Vec3> solveVelocity(const MotionFieldFrame& frame,
                                   const std::vector<FeatureVelocity>& features, const Vec3& v_init,
                                   double huber, int min_features);
+
+// The body velocity at the end of a feature-velocity interval. The front end's velocity is a
+// backward difference over the interval from the previous frame, (xy(t) - xy(t - dt)) / dt: to
+// second order the motion field at the interval's midpoint for the interval's mean rate and
+// mean velocity, not the field at its end (at 1.5 m/s and 2 m/s^2 over 1.2 m, 50 ms apart, the
+// two differ by 2-6 % of the speed). `T_w_b`, n_c, d_m: the body pose and the plane at the
+// interval's end; `interval`: the IMU over it, corrected to the current biases. The mean
+// velocity is v_w_b + c with c = -g dt / 2 + R_w_bp (dp / dt - dv) (the pre-integration's
+// deltas, b_p the body at the interval's start), the midpoint attitude R_w_b Exp(-log(dq) / 2),
+// the rate log(dq) / dt, and the midpoint's plane distance moves by the camera's displacement
+// along the normal. nullopt as solveVelocity.
+std::optional<Vec3> solveVelocityOverInterval(const MotionFieldFrame& end,
+                                              const imu::PreintegratedDeltas& interval, double dt_s,
+                                              const Vec3& g_w,
+                                              const std::vector<FeatureVelocity>& features,
+                                              const Vec3& v_init, double huber, int min_features);
 
 }  // namespace hvio::init

@@ -18,11 +18,13 @@ struct WindowFrame {
   // The estimate at t_ns: IMU-only dead reckoning before initialization (paper Fig. 2, green),
   // then the initializer's and the back end's. Its biases are the current bias estimate.
   NavState state;
-  // Raw gyroscope rate (bias not removed) for the motion field (paper eq. 13, 18): its mean over
-  // the interval from the previous stereo frame to t_ns, the interval over which the front end
-  // measures the feature velocities. The rate at the instant t_ns carries the rotor vibration
-  // (tens of Hz), which the image motion over a frame interval averages out.
-  Vec3 w_b_radps = Vec3::Zero();
+  // Pre-integrated IMU over the interval the front end measures the feature velocities on, from
+  // the previous stereo frame to t_ns (at the state's biases); null when the IMU does not cover
+  // it. The image velocity is a backward difference over that interval, so the motion field
+  // (paper eq. 9-14) is evaluated at its midpoint with the interval's mean rate and mean
+  // velocity; the rate at the instant t_ns also carries the rotor vibration (tens of Hz), which
+  // the image motion averages out.
+  std::shared_ptr<imu::Preintegration> imu_over_feature_interval;
   // Pre-integrated IMU from the previous frame of the window to this one; null for the first.
   std::shared_ptr<imu::Preintegration> imu_from_previous;
 };

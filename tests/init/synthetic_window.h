@@ -1,11 +1,13 @@
 // A synthetic take-off for the initializer tests: a downward stereo rig (the simulator's
 // calibration, with its mounting tilt and lever arm) climbing and turning over random points on
 // the ground plane z = 0, observed at keyframes through the exact projection, with analytic
-// IMU samples at 200 Hz, the true normalized feature velocities (by central differences of the
-// projection, independent of the motion-field model under test) and IMU-only states that are
-// the truth perturbed (except frame 0, whose pose the initializers keep).
+// IMU samples at 200 Hz, the normalized feature velocities the front end measures (the backward
+// difference of the exact projections over the frame interval before each keyframe, independent
+// of the motion-field model under test) and IMU-only states that are the truth perturbed
+// (except frame 0, whose pose the initializers keep).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -23,6 +25,7 @@ struct SyntheticOptions {
   double keyframe_dt_s = 0.2;
   double noise_px = 0.0;  // Gaussian noise on every observed coordinate (both cameras)
   double velocity_noise_px_per_s = 0.0;
+  double feature_interval_s = 0.05;     // the camera's frame interval, 20 Hz
   Vec3 gyro_bias_radps = Vec3::Zero();  // true bias in the gyro samples; the states say 0
   // IMU-only error of frames 1.. (frame 0 is exact): position, attitude, velocity.
   double state_position_error_m = 0.1;
@@ -122,11 +125,11 @@ inline SyntheticWindow makeSyntheticWindow(const SyntheticOptions& o) {
       obs.age = ++age[id] + 1;
       obs.xy = *projectNormalized(T_c0_w, points_w[id]) + noise_xy * Vec2(normal(rng), normal(rng));
       obs.uv_px = cam.normalizedToPixel(obs.xy);
-      const double h = 1e-5;
-      const auto before = projectNormalized(T_c_w_at(t - h, c.cam0), points_w[id]);
-      const auto after = projectNormalized(T_c_w_at(t + h, c.cam0), points_w[id]);
-      obs.velocity_xy_per_s = (*after - *before) / (2.0 * h) +
-                              o.velocity_noise_px_per_s / cam.fu() * Vec2(normal(rng), normal(rng));
+      const auto before =
+          projectNormalized(T_c_w_at(t - o.feature_interval_s, c.cam0), points_w[id]);
+      obs.velocity_xy_per_s =
+          (*projectNormalized(T_c0_w, points_w[id]) - *before) / o.feature_interval_s +
+          o.velocity_noise_px_per_s / cam.fu() * Vec2(normal(rng), normal(rng));
       if (inImage(T_c1_w, points_w[id])) {
         frontend::RightObservation right;
         right.xy =
@@ -150,14 +153,14 @@ inline SyntheticWindow makeSyntheticWindow(const SyntheticOptions& o) {
       state.v_w_b += o.state_velocity_error_mps * dv.normalized();
     }
     out.w_b_true.push_back(syntheticRate(t));
-    f.w_b_radps = syntheticRate(t) + o.gyro_bias_radps;
-    if (k > 0) {
-      const double t_prev = (k - 1) * o.keyframe_dt_s;
-      const int steps = static_cast<int>(std::lround(o.keyframe_dt_s / imu_dt_s));
-      auto p = std::make_shared<imu::Preintegration>(imuSample(t_prev), imu::ImuBias(), c.imu);
-      for (int n = 1; n <= steps; ++n) p->add(imuSample(t_prev + n * imu_dt_s));
-      f.imu_from_previous = p;
-    }
+    auto integrate = [&](double t_start, double dt_s) {
+      const int steps = std::max(1, static_cast<int>(std::lround(dt_s / imu_dt_s)));
+      auto p = std::make_shared<imu::Preintegration>(imuSample(t_start), imu::ImuBias(), c.imu);
+      for (int n = 1; n <= steps; ++n) p->add(imuSample(t_start + n * dt_s / steps));
+      return p;
+    };
+    f.imu_over_feature_interval = integrate(t - o.feature_interval_s, o.feature_interval_s);
+    if (k > 0) f.imu_from_previous = integrate((k - 1) * o.keyframe_dt_s, o.keyframe_dt_s);
     out.window.push_back(f);
   }
   return out;

@@ -17,6 +17,7 @@
 #include "imu/propagation.h"
 #include "imu/static_alignment.h"
 #include "init/initializer.h"
+#include "init/motion_field.h"
 #include "io/asl_files.h"
 #include "io/asl_reader.h"
 #include "sim_dataset.h"
@@ -30,9 +31,9 @@ constexpr size_t kWindowSize = 10;
 struct SimWindow {
   Calibration calib;
   std::vector<WindowFrame> window;
-  std::vector<NavState> truth;       // per window frame, in the IMU-only world
-  int64_t t0_ns = 0;                 // first IMU sample
-  std::vector<Vec3> w_mean_b_radps;  // per window frame: mean raw rate over the last frame period
+  std::vector<NavState> truth;  // per window frame, in the IMU-only world
+  int64_t t0_ns = 0;            // first IMU sample
+  double ground_z_m = 0.0;      // the plane z = 0 of helipad and asphalt, in that world
 };
 
 SimWindow buildWindow(const test::TempDir& tmp, const std::string& scenario,
@@ -77,6 +78,7 @@ SimWindow buildWindow(const test::TempDir& tmp, const std::string& scenario,
     truth[s.t_ns] = s;
   }
   const NavState& truth0 = truth.at(imu.front().t_ns);
+  out.ground_z_m = -truth0.p_w_b.z();
   const Mat3 M =
       alignment.state.q_w_b.toRotationMatrix() * truth0.q_w_b.toRotationMatrix().transpose();
   const Quat q_yaw(Eigen::AngleAxisd(std::atan2(M(1, 0), M(0, 0)), Vec3::UnitZ()));
@@ -87,14 +89,11 @@ SimWindow buildWindow(const test::TempDir& tmp, const std::string& scenario,
     f.t_ns = kf.t_ns;
     f.features = kf;
     f.state = state;
-    f.w_b_radps = buffer.at(kf.t_ns).w_b_radps;
-    // The mean rate over the frame interval the front end's velocity is a finite difference
-    // over (the rotor vibration averages out of the image velocity but not out of the raw rate).
-    const imu::Preintegration last_frame =
-        buffer.integrate(kf.t_ns - frame_period_ns, kf.t_ns, imu::ImuBias(), out.calib.imu);
-    out.w_mean_b_radps.push_back(logQuat(last_frame.deltaQ()) / last_frame.dtSeconds());
+    // The frame interval the front end's velocity is a backward difference over.
+    const imu::ImuBias bias{state.bias_gyro_radps, state.bias_accel_mps2};
+    f.imu_over_feature_interval = std::make_shared<imu::Preintegration>(
+        buffer.integrate(kf.t_ns - frame_period_ns, kf.t_ns, bias, out.calib.imu));
     if (!out.window.empty()) {
-      imu::ImuBias bias{state.bias_gyro_radps, state.bias_accel_mps2};
       f.imu_from_previous = std::make_shared<imu::Preintegration>(
           buffer.integrate(out.window.back().t_ns, kf.t_ns, bias, out.calib.imu));
     }
@@ -148,12 +147,39 @@ void print(const char* name, const std::string& label, const Rmse& r) {
       r.max_pair_rotation_deg);
 }
 
+// The motion field over each keyframe's feature interval (solveVelocityOverInterval) with the
+// true pose, rate, biases and plane: what the model and the front end's velocities leave, without
+// the initializer's pose and plane errors. RMSE over the window, m/s.
+double motionFieldErrorAtTruth(const SimWindow& w, const Vec3& g_w) {
+  double sum = 0.0;
+  for (size_t k = 0; k < w.window.size(); ++k) {
+    const NavState& t = w.truth[k];
+    const SE3 T_w_b(t.q_w_b, t.p_w_b);
+    const SE3 T_w_c = T_w_b * w.calib.cam0.T_b_c;
+    const MotionFieldFrame end{T_w_b, w.calib.cam0.T_b_c, Vec3::Zero(),
+                               T_w_c.rotation().transpose() * Vec3(0, 0, -1),
+                               T_w_c.translation().z() - w.ground_z_m};
+    std::vector<FeatureVelocity> features;
+    for (const auto& f : w.window[k].features.features) {
+      if (f.age > 1) features.push_back({f.xy, f.velocity_xy_per_s});
+    }
+    const imu::Preintegration& interval = *w.window[k].imu_over_feature_interval;
+    const auto v = solveVelocityOverInterval(
+        end, interval.corrected({t.bias_gyro_radps, t.bias_accel_mps2}), interval.dtSeconds(), g_w,
+        features, t.v_w_b, InitParams().velocity_huber_px_per_s / w.calib.cam0.model.fu(),
+        InitParams().min_velocity_features);
+    if (!v) return INFINITY;
+    sum += (*v - t.v_w_b).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(w.window.size()));
+}
+
 struct Measured {
   InitResult homography;
   InitResult pnp;
   Rmse imu_only;
   Rmse homography_rmse;
-  Rmse homography_mean_rate_rmse;
+  double motion_field_at_truth_mps = 0.0;
   Rmse pnp_rmse;
 };
 
@@ -176,15 +202,9 @@ Measured measure(const std::string& scenario, const std::string& scene, double d
   InitParams params;
   params.method = InitMethod::kHomography;
   m.homography = initialize(params, w.window, w.calib, g_w);
-  std::vector<WindowFrame> mean_rate = w.window;
-  for (size_t k = 0; k < mean_rate.size(); ++k) mean_rate[k].w_b_radps = w.w_mean_b_radps[k];
-  const InitResult homography_mean_rate = initialize(params, mean_rate, w.calib, g_w);
-  EXPECT_TRUE(homography_mean_rate.success) << homography_mean_rate.failure;
-  if (homography_mean_rate.success) {
-    m.homography_mean_rate_rmse = rmse(homography_mean_rate.states, w.truth);
-    print(label.c_str(), "homography (gyro rate averaged over the last frame period)",
-          m.homography_mean_rate_rmse);
-  }
+  m.motion_field_at_truth_mps = motionFieldErrorAtTruth(w, g_w);
+  std::printf("%s motion field at the true states: velocity RMSE %.4f m/s\n", label.c_str(),
+              m.motion_field_at_truth_mps);
   params.method = InitMethod::kPnp;
   m.pnp = initialize(params, w.window, w.calib, g_w);
   EXPECT_TRUE(m.homography.success) << m.homography.failure;
@@ -211,11 +231,10 @@ Measured measure(const std::string& scenario, const std::string& scene, double d
 // |t| / d ~ 0.05-0.1 at keyframes 0.05-0.1 s apart: ~0.1-0.3 degrees per pair, correlated along
 // the climb (test_homography), so up to ~9 x 0.3 = 2.7 degrees: bound 4 degrees. Positions:
 // ~1 m travelled in the window with < 5 % scale error and < 0.07 rad of attitude error:
-// < 0.1 m; bound 0.15 m. Velocity from the raw gyro rate: the rotor vibration's rate (up to
-// 2e-4 rad x 2 pi x 61 Hz = 0.08 rad/s) averages out of the 50 ms finite-difference image
-// velocity but not out of the instantaneous rate, which at 1-2.6 m depth is up to 0.2 m/s of
-// unmodelled motion, plus the attitude and plane errors (< 0.1 m/s): bound 0.5 m/s; with the
-// rate averaged over that frame period the vibration term goes: bound 0.25 m/s.
+// < 0.1 m; bound 0.15 m. Velocity: the motion field over the 50 ms frame interval the image
+// velocity is a backward difference over, with that interval's mean rate (the rotor vibration,
+// up to 2e-4 rad x 2 pi x 61 Hz = 0.08 rad/s, averages out of both) and the attitude and plane
+// errors (< 0.1 m/s each): bound 0.25 m/s.
 // PnP: 12-150 stereo points per keyframe (12-25 on the helipad, where KLT finds few stereo
 // matches) at 0.2 px median / 0.8 px 95 % stereo error, each pose solved against points
 // triangulated at the previous poses, so the errors accumulate: bound 5 degrees and 0.25 m.
@@ -223,25 +242,36 @@ void expectAccurate(const Measured& m) {
   ASSERT_TRUE(m.homography.success && m.pnp.success);
   EXPECT_LT(m.homography_rmse.rotation_deg, 4.0);
   EXPECT_LT(m.homography_rmse.relative_position_m, 0.15);
-  EXPECT_LT(m.homography_rmse.velocity_mps, 0.5);
-  EXPECT_LT(m.homography_mean_rate_rmse.velocity_mps, 0.25);
+  EXPECT_LT(m.homography_rmse.velocity_mps, 0.25);
   EXPECT_LT(m.pnp_rmse.rotation_deg, 5.0);
   EXPECT_LT(m.pnp_rmse.relative_position_m, 0.25);
 }
+
+// On the plane scenes the motion field at the true states is limited by the front end's
+// velocities (0.15 px median track error over 50 ms: ~3 px/s per feature, ~0.01 m/s over 100
+// features at 1-2 m) and the second-order remainder of the midpoint (~2e-4 m/s): bound 0.05 m/s.
+// The lawn is no plane z = 0 (grass up to 0.2 m), so its figure is printed, not bounded.
+void expectMotionFieldAtTruth(const Measured& m) { EXPECT_LT(m.motion_field_at_truth_mps, 0.05); }
 
 // With the default albedo cache instead of the reference renderer (tests/sim_dataset.h), both
 // initializers fail on this window: PnP (for the scale, or the poses) on 14 triangulated points
 // at keyframe 7. The helipad's apron is the paper's case of few features.
 TEST(InitOnSimulation, VerticalTakeoffHelipad) {
-  expectAccurate(measure("vertical_takeoff", "helipad", 7.0));
+  const Measured m = measure("vertical_takeoff", "helipad", 7.0);
+  expectAccurate(m);
+  expectMotionFieldAtTruth(m);
 }
 
 TEST(InitOnSimulation, VerticalTakeoffAsphalt) {
-  expectAccurate(measure("vertical_takeoff", "asphalt", 7.0));
+  const Measured m = measure("vertical_takeoff", "asphalt", 7.0);
+  expectAccurate(m);
+  expectMotionFieldAtTruth(m);
 }
 
 TEST(InitOnSimulation, ObliqueTakeoffHelipad) {
-  expectAccurate(measure("oblique_takeoff", "helipad", 6.0));
+  const Measured m = measure("oblique_takeoff", "helipad", 6.0);
+  expectAccurate(m);
+  expectMotionFieldAtTruth(m);
 }
 
 TEST(InitOnSimulation, ObliqueTakeoffLawn) {

@@ -41,13 +41,22 @@ InitParams params(InitMethod method) {
   return p;
 }
 
+// Feature velocities over 0.1 ms, for the tests of the model's exactness (the 50 ms interval's
+// second-order remainder, ~2e-4 m/s, is
+// MotionField.TheIntervalsMidpointMatchesBackwardDifferences).
+const test::SyntheticOptions kInstantVelocities = [] {
+  test::SyntheticOptions o;
+  o.feature_interval_s = 1e-4;
+  return o;
+}();
+
 // Eq. 8's scale: keyframe 0's camera distance to the ground plane z = 0.
 double firstPlaneDistance(const test::SyntheticWindow& s) {
   return (SE3(s.truth[0].q_w_b, s.truth[0].p_w_b) * s.calib.cam0.T_b_c).translation().z();
 }
 
 TEST(HomographyInitializer, NoiseFreeRecoversPosesScaleAndVelocities) {
-  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  const test::SyntheticWindow s = test::makeSyntheticWindow(kInstantVelocities);
   const InitResult r = initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
   ASSERT_TRUE(r.success) << r.failure;
   ASSERT_EQ(r.states.size(), s.window.size());
@@ -57,8 +66,8 @@ TEST(HomographyInitializer, NoiseFreeRecoversPosesScaleAndVelocities) {
   // Exact data: what remains is the double-precision estimation chained over 9 pairs.
   EXPECT_LT(e.position_m, 1e-6);
   EXPECT_LT(e.rotation_rad, 1e-6);
-  // The measured velocities are exact instantaneous ones and the motion field is exact for a
-  // plane: only the 1e-5 s central differences (error ~1e-10) and the chained poses remain.
+  // The measured velocities are backward differences over 0.1 ms and the motion field over
+  // that interval is exact for a plane to second order (~1e-10): the chained poses remain.
   EXPECT_LT(e.velocity_mps, 1e-5);
   // Zero true bias; the residual is the mid-point rule's rotation error on the rocking motion
   // (jerk ~0.4 rad/s^3: ~dt^3 x 0.4 / 12 ~ 4e-9 rad per 5 ms step, 40 steps per 0.2 s pair):
@@ -139,7 +148,7 @@ InitParams gyroParams(bool fix_prior_normal) {
 }
 
 TEST(GyroHomographyInitializer, NoiseFreeRecoversPosesScaleAndVelocities) {
-  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  const test::SyntheticWindow s = test::makeSyntheticWindow(kInstantVelocities);
   const InitResult r = initialize(gyroParams(false), s.window, s.calib, kGravity);
   ASSERT_TRUE(r.success) << r.failure;
   const Errors e = maxErrors(r, s);
@@ -240,7 +249,8 @@ TEST(PnpInitializer, HalfPixelNoiseAndGyroBias) {
 }
 
 TEST(MotionField, RecoversTheVelocityDespiteOutliers) {
-  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  // The instantaneous motion field.
+  const test::SyntheticWindow s = test::makeSyntheticWindow(kInstantVelocities);
   const size_t k = 5;
   const NavState& truth = s.truth[k];
   const SE3 T_w_b(truth.q_w_b, truth.p_w_b);
@@ -269,6 +279,36 @@ TEST(MotionField, RecoversTheVelocityDespiteOutliers) {
   EXPECT_FALSE(solveVelocity(frame,
                              std::vector<FeatureVelocity>(features.begin(), features.begin() + 5),
                              Vec3::Zero(), huber, 10));
+}
+
+// The front end's velocities are backward differences over the 50 ms frame interval: the field
+// at the interval's midpoint (solveVelocityOverInterval) recovers the velocity at its end to
+// second order; the field at the end, even with the interval's mean rate, is off by the half
+// interval's acceleration, rotation and climb (here 0.5 m/s^2, 0.3 rad/s, 1 m/s at ~1.3 m).
+TEST(MotionField, TheIntervalsMidpointMatchesBackwardDifferences) {
+  const test::SyntheticWindow s = test::makeSyntheticWindow({});
+  const Vec3 g_w(0, 0, -9.81);
+  const double huber = 5.0 / s.calib.cam0.model.fu();
+  for (size_t k : {size_t{0}, size_t{5}, size_t{9}}) {
+    const NavState& truth = s.truth[k];
+    const SE3 T_w_b(truth.q_w_b, truth.p_w_b);
+    const SE3 T_w_c = T_w_b * s.calib.cam0.T_b_c;
+    const imu::Preintegration& interval = *s.window[k].imu_over_feature_interval;
+    const MotionFieldFrame end{
+        T_w_b, s.calib.cam0.T_b_c, logQuat(interval.deltaQ()) / interval.dtSeconds(),
+        T_w_c.rotation().transpose() * Vec3(0, 0, -1), T_w_c.translation().z()};
+    std::vector<FeatureVelocity> features;
+    for (const auto& f : s.window[k].features.features) {
+      features.push_back({f.xy, f.velocity_xy_per_s});
+    }
+    const auto v_mid =
+        solveVelocityOverInterval(end, interval.corrected(imu::ImuBias()), interval.dtSeconds(),
+                                  g_w, features, Vec3::Zero(), huber, 10);
+    const auto v_end = solveVelocity(end, features, Vec3::Zero(), huber, 10);
+    ASSERT_TRUE(v_mid && v_end);
+    EXPECT_LT((*v_mid - truth.v_w_b).norm(), 2e-3) << k;
+    EXPECT_GT((*v_end - truth.v_w_b).norm(), 0.01) << k;
+  }
 }
 
 TEST(Initializers, FailOnTooFewFeaturesOrNoStereo) {
