@@ -34,6 +34,10 @@ estimator:
     homography_ransac_px: 1.0
     pnp_ransac_px: 2.0
     max_scale_deviation: 0.5
+    scale_source: eq8
+    min_plane_points: 5
+    gyro_bias: visual
+    visual_rotation_sigma_rad: 0.01
     homography_rotation: decomposition
     fix_prior_normal: false
     velocity_huber_px_per_s: 5.0

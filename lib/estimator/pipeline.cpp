@@ -184,6 +184,8 @@ void Pipeline::addToInitWindow(const frontend::FrameFeatures& features, const Na
   frame.t_ns = features.t_ns;
   frame.features = features;
   frame.state = state;
+  frame.bias_gyro_sigma_radps = imu::gyroBiasSigmaRadps(
+      *imu_only_.alignment(), calibration_.imu.gyro_random_walk, frame.t_ns);
   if (previous_frame_t_ns_ && imu_buffer_.covers(*previous_frame_t_ns_, frame.t_ns)) {
     frame.imu_over_feature_interval = std::make_shared<imu::Preintegration>(
         imu_buffer_.integrate(*previous_frame_t_ns_, frame.t_ns, biasOf(state), calibration_.imu));
@@ -252,6 +254,11 @@ void Pipeline::tryInitialize() {
   init.scale = result.scale;
   init.homography_inliers = result.homography_inliers;
   init.homography_indicator = result.homography_indicator;
+  init.scale_eq8_m = result.scale_eq8_m;
+  init.scale_plane_m = result.scale_plane_m;
+  init.bias_gyro_before_radps = result.bias_gyro_before_radps;
+  init.bias_gyro_radps = result.bias.gyro_radps;
+  init.pairs = result.pairs;
   spdlog::info("{}initialized ({}) after {} attempt(s), window {:.2f}-{:.2f} s",
                record_.resets.empty() ? "" : "re-", init.method, init.attempts,
                nsToSeconds(*init.window_t_start_ns - *record_.t_first_ns),

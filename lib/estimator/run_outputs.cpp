@@ -74,6 +74,20 @@ Json initJson(const InitRecord& init) {
   Json indicator = Json::array();
   for (double v : init.homography_indicator) indicator.push(v);
   out["homography_indicator"] = indicator;
+  out["scale_eq8_m"] = Json(init.scale_eq8_m);
+  out["scale_plane_m"] = Json(init.scale_plane_m);
+  out["bias_gyro_before_radps"] =
+      init.bias_gyro_before_radps ? vecToJson(*init.bias_gyro_before_radps) : Json();
+  out["bias_gyro_radps"] = init.bias_gyro_radps ? vecToJson(*init.bias_gyro_radps) : Json();
+  Json pairs = Json::array();
+  for (const init::PairDiagnostics& p : init.pairs) {
+    Json pair = Json::object();
+    pair["homography_inliers"] = p.homography_inliers;
+    pair["normal_to_prior_deg"] = Json(p.normal_to_prior_deg);
+    pair["rotation_to_gyro_deg"] = p.rotation_to_gyro_deg;
+    pairs.push(pair);
+  }
+  out["pairs"] = pairs;
   return out;
 }
 

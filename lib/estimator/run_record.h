@@ -11,6 +11,7 @@
 #include "core/measurements.h"
 #include "frontend/frame_features.h"
 #include "imu/static_alignment.h"
+#include "init/initializer.h"
 
 namespace hvio::estimator {
 
@@ -43,6 +44,13 @@ struct InitRecord {
   std::optional<double> scale;
   std::optional<int> homography_inliers;
   std::vector<double> homography_indicator;  // eq. 21 per inlier
+  // init::InitResult's diagnostics: the scale's two measurements, the gyro bias before the
+  // initializer (the IMU-only phase's) and after, and per keyframe pair.
+  std::optional<double> scale_eq8_m;
+  std::optional<double> scale_plane_m;
+  std::optional<Vec3> bias_gyro_before_radps;
+  std::optional<Vec3> bias_gyro_radps;
+  std::vector<init::PairDiagnostics> pairs;
 };
 
 // run.json "resets": a failure of the VIO phase (failure_detection.h) and the re-initialization

@@ -1,5 +1,6 @@
 #include "imu/static_alignment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,6 +18,13 @@ double vectorStd(const std::vector<Vec3>& values, const Vec3& mean) {
 }
 
 }  // namespace
+
+double gyroBiasSigmaRadps(const StaticAlignment& alignment, double gyro_random_walk, int64_t t_ns) {
+  const double mean_variance = alignment.gyro_std_radps * alignment.gyro_std_radps / 3.0 /
+                               static_cast<double>(std::max<size_t>(alignment.num_samples, 1));
+  const double t_s = std::max(0.0, nsToSeconds(t_ns - alignment.state.t_ns));
+  return std::sqrt(mean_variance + gyro_random_walk * gyro_random_walk * t_s);
+}
 
 bool StaticAligner::add(const ImuSample& sample) {
   samples_.push_back(sample);

@@ -15,11 +15,17 @@ namespace hvio::imu {
 
 struct StaticAlignment {
   NavState state;  // at t_ns of the first sample: p = 0, v = 0, yaw = 0, biases
+  // Spread of the samples about their mean, sqrt(mean |x - mean|^2) over the three axes.
   double gyro_std_radps = 0.0;
   double accel_std_mps2 = 0.0;
   size_t num_samples = 0;
   bool at_rest = false;  // both standard deviations within the params' limits
 };
+
+// Standard deviation (per axis) of the alignment's gyroscope bias at t_ns: the mean of its
+// samples (their per-axis spread / sqrt(n), the rotor vibration included) and the bias random
+// walk since the first sample (gyro_random_walk, rad / s^2 / sqrt(Hz)).
+double gyroBiasSigmaRadps(const StaticAlignment& alignment, double gyro_random_walk, int64_t t_ns);
 
 class StaticAligner {
  public:

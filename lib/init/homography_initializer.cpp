@@ -1,8 +1,9 @@
 // Paper III.B-E on a window of keyframes: for each consecutive pair the homography's rotation,
 // up-to-scale translation and plane normal (eq. 2-5, or with homography_rotation: gyro the
 // gyro's rotation and the fitted translation and normal); the scale from the stereo PnP poses
-// (eq. 6-8); the chain from the first keyframe's IMU-only pose; then the gyroscope bias and the
-// velocity of every keyframe from the motion field of the plane (eq. 9-14).
+// (eq. 6-8) or the stereo points' plane distances (scale_source: plane); the chain from the first
+// keyframe's IMU-only pose; then the gyroscope bias and the velocity of every keyframe from the
+// motion field of the plane (eq. 9-14).
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -31,15 +32,38 @@ InitResult failed(std::string why) {
   return r;
 }
 
-// Median distance n_c^T p_c of the frame's stereo points to the plane through them.
-std::optional<double> stereoPlaneDistance(const frontend::FrameFeatures& frame, const Vec3& n_c,
-                                          const SE3& T_c0_c1) {
+// The stereo points' distances n_c^T p_c to the plane through them: their median and number.
+struct StereoDistance {
+  double d_m = 0.0;
+  int points = 0;
+};
+
+std::optional<StereoDistance> stereoPlaneDistance(const frontend::FrameFeatures& frame,
+                                                  const Vec3& n_c, const SE3& T_c0_c1) {
   std::vector<double> d;
   for (const frontend::FeatureObservation& f : frame.features) {
     if (const auto p = triangulateFeature(f, T_c0_c1)) d.push_back(n_c.dot(*p));
   }
   if (d.empty()) return std::nullopt;
-  return median(d);
+  return StereoDistance{median(d), static_cast<int>(d.size())};
+}
+
+// The scale s = d_0 from every keyframe's stereo plane distance d_k = s c_k: least squares
+// weighted by the number of points (the median's variance goes as 1 / n), over the keyframes
+// with at least min_points; nullopt if none has.
+std::optional<double> planeScale(const std::vector<WindowFrame>& window,
+                                 const std::vector<Vec3>& n_c, const std::vector<double>& c,
+                                 const SE3& T_c0_c1, int min_points) {
+  double numerator = 0.0;
+  double denominator = 0.0;
+  for (size_t k = 0; k < window.size(); ++k) {
+    const auto d = stereoPlaneDistance(window[k].features, n_c[k], T_c0_c1);
+    if (!d || d->points < min_points) continue;
+    numerator += d->points * c[k] * d->d_m;
+    denominator += d->points * c[k] * c[k];
+  }
+  if (denominator <= 0.0) return std::nullopt;
+  return numerator / denominator;
 }
 
 // R_cj_ci of the pre-integrated gyro from keyframe i to j = i + 1, corrected to keyframe i's
@@ -65,6 +89,7 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
   const bool gyro = params.homography_rotation == HomographyRotation::kGyro;
   std::vector<PlaneMotion> motions;
   std::vector<Vec3> t_bar_ci_cj;
+  std::vector<PairDiagnostics> pairs;
   for (size_t i = 0; i + 1 < window.size(); ++i) {
     const std::string pair = "keyframes " + std::to_string(i) + "-" + std::to_string(i + 1);
     std::vector<Vec2> xy_i;
@@ -103,6 +128,11 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
       result.chosen_solution += std::to_string(h->chosen);
     }
     if (!motion) return failed(pair + ": " + failure);
+    PairDiagnostics diagnostics;
+    diagnostics.homography_inliers = static_cast<int>(fit->inliers.size());
+    diagnostics.normal_to_prior_deg =
+        std::acos(std::clamp(motion->n_ci.dot(n_prior_ci), -1.0, 1.0)) * 180.0 / M_PI;
+    pairs.push_back(diagnostics);
     motions.push_back(*motion);
     t_bar_ci_cj.push_back(-motion->R_cj_ci.transpose() * motion->t_over_d);
     result.homography_inliers += static_cast<int>(fit->inliers.size());
@@ -111,52 +141,70 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
   }
   if (gyro) result.chosen_solution = "gyro";
 
-  // Eq. 6-8. PnP against the stereo points gives the metric camera poses T_w_c (eq. 6's T_w_cj;
-  // the T_w_bi it is related to is the PnP estimate of keyframe i), so eq. 7's
-  // t_hat_i = R_ci_w (t_w_cj - t_w_ci). The pairs' plane distances are not independent: d_j =
-  // d_i - n_ci^T t_ci_cj = d_i (1 - n_ci^T t_bar_i), so t_ci_cj = s c_i t_bar_i with one scale
-  // s = d_0 and c_0 = 1, c_j = c_i (1 - n_ci^T t_bar_i). Eq. 8 stacked over the window's pairs
-  // solves this s: a keyframe step of a few centimetres against PnP positions good to ~1-2 cm
-  // leaves a single pair's s uncertain by tens of percent.
-  std::string failure;
-  const auto T_w_c_pnp = pnpCameraPoses(params, window, calibration, &failure);
-  if (!T_w_c_pnp) return failed("scale: " + failure);
+  // The pairs' plane distances are not independent: d_j = d_i - n_ci^T t_ci_cj = d_i (1 - n_ci^T
+  // t_bar_i), so t_ci_cj = s c_i t_bar_i with one scale s = d_0 and c_0 = 1, c_j = c_i (1 -
+  // n_ci^T t_bar_i). The normal of every keyframe: its pair's, the last one the previous pair's
+  // moved into its camera.
   std::vector<double> c{1.0};
-  double numerator = 0.0;
-  double denominator = 0.0;
+  std::vector<Vec3> n_c;
   for (size_t i = 0; i < motions.size(); ++i) {
-    const SE3& T_w_ci = (*T_w_c_pnp)[i];
-    const Vec3 t_hat = T_w_ci.inverse() * (*T_w_c_pnp)[i + 1].translation();  // eq. 7
-    const Vec3 a = c[i] * t_bar_ci_cj[i];
-    numerator += a.dot(t_hat);
-    denominator += a.squaredNorm();
     c.push_back(c[i] * (1.0 - motions[i].n_ci.dot(t_bar_ci_cj[i])));
+    n_c.push_back(motions[i].n_ci);
   }
-  const double s = numerator / denominator;  // eq. 8
-  const auto d_stereo_m =
-      stereoPlaneDistance(window[0].features, motions[0].n_ci, calibration.T_c0_c1());
-  // With OpenCV's normalization s is keyframe 0's distance to the plane, which its stereo
-  // points measure independently.
-  if (!(std::isfinite(s) && s > 0.0 && d_stereo_m &&
-        std::abs(s - *d_stereo_m) <= params.max_scale_deviation * *d_stereo_m)) {
-    return failed("scale " + std::to_string(s) + " m is not the stereo plane distance " +
-                  (d_stereo_m ? std::to_string(*d_stereo_m) + " m" : "(no stereo points)"));
+  n_c.push_back(motions.back().R_cj_ci * motions.back().n_ci);
+  const SE3 T_c0_c1 = calibration.T_c0_c1();
+  result.scale_plane_m = planeScale(window, n_c, c, T_c0_c1, params.min_plane_points);
+  double s = 0.0;
+  if (params.scale_source == ScaleSource::kPlane) {
+    if (!result.scale_plane_m) {
+      return failed("scale: no keyframe has " + std::to_string(params.min_plane_points) +
+                    " stereo points");
+    }
+    s = *result.scale_plane_m;
+  } else {
+    // Eq. 6-8. PnP against the stereo points gives the metric camera poses T_w_c (eq. 6's
+    // T_w_cj; the T_w_bi it is related to is the PnP estimate of keyframe i), so eq. 7's t_hat_i
+    // = R_ci_w (t_w_cj - t_w_ci). Eq. 8 stacked over the window's pairs solves s: a keyframe
+    // step of a few centimetres against PnP positions good to ~1-2 cm leaves a single pair's s
+    // uncertain by tens of percent.
+    std::string failure;
+    const auto T_w_c_pnp = pnpCameraPoses(params, window, calibration, &failure);
+    if (!T_w_c_pnp) return failed("scale: " + failure);
+    double numerator = 0.0;
+    double denominator = 0.0;
+    for (size_t i = 0; i < motions.size(); ++i) {
+      const SE3& T_w_ci = (*T_w_c_pnp)[i];
+      const Vec3 t_hat = T_w_ci.inverse() * (*T_w_c_pnp)[i + 1].translation();  // eq. 7
+      const Vec3 a = c[i] * t_bar_ci_cj[i];
+      numerator += a.dot(t_hat);
+      denominator += a.squaredNorm();
+    }
+    s = numerator / denominator;  // eq. 8
+    result.scale_eq8_m = s;
+    const auto d_stereo = stereoPlaneDistance(window[0].features, motions[0].n_ci, T_c0_c1);
+    // With OpenCV's normalization s is keyframe 0's distance to the plane, which its stereo
+    // points measure independently.
+    if (!(std::isfinite(s) && s > 0.0 && d_stereo &&
+          std::abs(s - d_stereo->d_m) <= params.max_scale_deviation * d_stereo->d_m)) {
+      return failed("scale " + std::to_string(s) + " m is not the stereo plane distance " +
+                    (d_stereo ? std::to_string(d_stereo->d_m) + " m" : "(no stereo points)"));
+    }
   }
   result.scale = s;
-  spdlog::debug("homography init: scale {:.3f} m (stereo plane distance {:.3f} m)", s, *d_stereo_m);
+  spdlog::debug("homography init: scale {:.3f} m (eq. 8 {}, stereo planes {})", s,
+                result.scale_eq8_m ? std::to_string(*result.scale_eq8_m) : "-",
+                result.scale_plane_m ? std::to_string(*result.scale_plane_m) : "-");
 
   std::vector<SE3> T_w_c{SE3(window[0].state.q_w_b, window[0].state.p_w_b) * T_b_c};
   std::vector<Plane> planes;
   for (size_t i = 0; i < motions.size(); ++i) {
     const Mat3 R_ci_cj = motions[i].R_cj_ci.transpose();
     T_w_c.push_back(T_w_c[i] * SE3(R_ci_cj, Vec3(s * c[i] * t_bar_ci_cj[i])));  // eq. 6
-    planes.push_back({motions[i].n_ci, s * c[i]});
   }
-  // The last keyframe has no next one: its plane is the previous pair's moved into its camera.
-  planes.push_back({motions.back().R_cj_ci * motions.back().n_ci, s * c.back()});
+  for (size_t k = 0; k < window.size(); ++k) planes.push_back({n_c[k], s * c[k]});
 
   const std::vector<SE3> T_w_b = bodyPoses(T_w_c, T_b_c);
-  const Vec3 bias_gyro = gyroBiasOfPoses(T_w_b, window);
+  const Vec3 bias_gyro = gyroBiasOfPoses(params, T_w_b, window);
   std::vector<Vec3> v_w_b;
   for (size_t k = 0; k < window.size(); ++k) {
     std::vector<FeatureVelocity> features;
@@ -180,6 +228,10 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
     v_w_b.push_back(v ? *v : window[k].state.v_w_b);
   }
   setStates(window, T_w_b, v_w_b, bias_gyro, &result);
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    pairs[i].rotation_to_gyro_deg = result.pairs[i].rotation_to_gyro_deg;
+  }
+  result.pairs = std::move(pairs);
   return result;
 }
 

@@ -17,6 +17,16 @@ InitParams loadInitParams(const ConfigSection& section) {
   section.get("homography_ransac_px", &p.homography_ransac_px, greaterThan(0.0));
   section.get("pnp_ransac_px", &p.pnp_ransac_px, greaterThan(0.0));
   section.get("max_scale_deviation", &p.max_scale_deviation, greaterThan(0.0));
+  section.getEnum<ScaleSource>("scale_source",
+                               {{"eq8", ScaleSource::kEq8}, {"plane", ScaleSource::kPlane}},
+                               &p.scale_source);
+  section.get("min_plane_points", &p.min_plane_points, atLeast(1));
+  section.getEnum<GyroBiasSource>("gyro_bias",
+                                  {{"visual", GyroBiasSource::kVisual},
+                                   {"static", GyroBiasSource::kStatic},
+                                   {"fused", GyroBiasSource::kFused}},
+                                  &p.gyro_bias);
+  section.get("visual_rotation_sigma_rad", &p.visual_rotation_sigma_rad, greaterThan(0.0));
   section.getEnum<HomographyRotation>(
       "homography_rotation",
       {{"decomposition", HomographyRotation::kDecomposition}, {"gyro", HomographyRotation::kGyro}},

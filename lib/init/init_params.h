@@ -13,6 +13,19 @@ enum class HomographyRotation {
   kGyro,           // the bias-corrected gyro pre-integration (gyro_homography.h), hvio's
 };
 
+// Where the homography method's metric scale comes from.
+enum class ScaleSource {
+  kEq8,    // eq. 6-8: the stereo PnP chain's translations (the paper as published)
+  kPlane,  // the stereo points' distances to the plane of each keyframe, no PnP (hvio's)
+};
+
+// What the initializers do with the gyroscope bias of the IMU-only phase (the static alignment).
+enum class GyroBiasSource {
+  kVisual,  // replace it by the bias of the visual rotations (VINS-Mono/Fusion, the paper)
+  kStatic,  // keep it
+  kFused,   // the visual rotations' bias with the alignment's as a prior, each by its information
+};
+
 struct InitParams {
   InitMethod method = InitMethod::kHomography;
   // Initialization starts when the body is this high above its start (paper III.C: "a pre-set
@@ -33,6 +46,18 @@ struct InitParams {
   // Eq. 8's scale (the first keyframe's plane distance in metres) farther than this fraction
   // from the distance its stereo points measure (their median) is absurd: failure.
   double max_scale_deviation = 0.5;
+  // Eq. 8 rests on PnP poses good to 1-2 cm against keyframe steps of 5-15 cm, and on the
+  // direction of t / d, which shares the normal's error; the plane distance of every keyframe's
+  // stereo points (~1 % from 20 points) is a direct measurement of the same scale and needs no
+  // PnP, so it also serves where too few stereo points are seen again for PnP.
+  ScaleSource scale_source = ScaleSource::kEq8;
+  // kPlane: a keyframe with fewer stereo points adds nothing to the scale; none: failure.
+  int min_plane_points = 5;
+  GyroBiasSource gyro_bias = GyroBiasSource::kVisual;
+  // kFused: standard deviation of one keyframe pair's visual rotation (per axis). The
+  // decomposition's is ~0.5 deg in a climb along the normal (lib/init/README.md), PnP's a few
+  // tenths of a degree on the simulated take-offs.
+  double visual_rotation_sigma_rad = 0.01;
   // The decomposition's rotation, normal and translation are ambiguous to first order when the
   // camera moves along the plane normal (a vertical climb); with the gyro's rotation H - R =
   // (t / d) n^T is fitted for t / d and n, which that motion does not make ambiguous.

@@ -2,8 +2,10 @@
 
 #include <opencv2/core.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
+#include "core/lie.h"
 #include "init/gyro_bias.h"
 #include "init/methods.h"
 
@@ -15,15 +17,31 @@ std::vector<SE3> bodyPoses(const std::vector<SE3>& T_w_c, const SE3& T_b_c) {
   return T_w_b;
 }
 
-Vec3 gyroBiasOfPoses(const std::vector<SE3>& T_w_b, const std::vector<WindowFrame>& window) {
+Vec3 gyroBiasOfPoses(const InitParams& params, const std::vector<SE3>& T_w_b,
+                     const std::vector<WindowFrame>& window) {
+  if (params.gyro_bias == GyroBiasSource::kStatic) return window.front().state.bias_gyro_radps;
   std::vector<Quat> q_w_b;
   for (const SE3& T : T_w_b) q_w_b.push_back(T.quat());
-  return solveGyroBias(q_w_b, window);
+  std::optional<GyroBiasPrior> prior;
+  if (params.gyro_bias == GyroBiasSource::kFused) {
+    prior = GyroBiasPrior{window.front().bias_gyro_sigma_radps, params.visual_rotation_sigma_rad};
+  }
+  return solveGyroBias(q_w_b, window, prior);
 }
 
 void setStates(const std::vector<WindowFrame>& window, const std::vector<SE3>& T_w_b,
                const std::vector<Vec3>& v_w_b, const Vec3& bias_gyro, InitResult* result) {
   result->bias.gyro_radps = bias_gyro;
+  result->bias_gyro_before_radps = window.front().state.bias_gyro_radps;
+  result->pairs.resize(window.size() - 1);
+  for (size_t k = 0; k + 1 < window.size(); ++k) {
+    const imu::Preintegration& p = *window[k + 1].imu_from_previous;
+    imu::ImuBias bias = p.linearizationBias();
+    bias.gyro_radps = window[k].state.bias_gyro_radps;
+    const Quat q_bk_bk1 = T_w_b[k].quat().conjugate() * T_w_b[k + 1].quat();
+    result->pairs[k].rotation_to_gyro_deg =
+        logQuat(p.corrected(bias).q_i_j.conjugate() * q_bk_bk1).norm() * 180.0 / M_PI;
+  }
   result->bias.accel_mps2 = window.front().state.bias_accel_mps2;
   result->states.clear();
   for (size_t k = 0; k < window.size(); ++k) {
@@ -55,6 +73,10 @@ InitResult initialize(const InitParams& params, const std::vector<WindowFrame>& 
       throw std::invalid_argument("initialize: keyframe times must increase (keyframe " +
                                   std::to_string(k) + ")");
     }
+  }
+  if (params.gyro_bias == GyroBiasSource::kFused && !(window.front().bias_gyro_sigma_radps > 0.0)) {
+    throw std::invalid_argument(
+        "initialize: gyro_bias: fused needs the first keyframe's bias_gyro_sigma_radps");
   }
   try {
     return params.method == InitMethod::kHomography

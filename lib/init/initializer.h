@@ -16,6 +16,16 @@
 
 namespace hvio::init {
 
+// One keyframe pair (k, k + 1) of a successful initialization, for run.json "init" "pairs".
+struct PairDiagnostics {
+  int homography_inliers = 0;  // 0 for PnP
+  // Homography: the angle of the pair's plane normal (decomposed or fitted) to eq. 4's prior.
+  std::optional<double> normal_to_prior_deg;
+  // The initialized relative body rotation against the gyro's (the pre-integration at the
+  // IMU-only phase's bias): 0 with homography_rotation: gyro.
+  double rotation_to_gyro_deg = 0.0;
+};
+
 struct InitResult {
   bool success = false;
   std::string failure;  // why not (for the log); empty on success
@@ -33,8 +43,14 @@ struct InitResult {
   // Homography: eq. 8's s, stacked over the window's pairs, which with OpenCV's normalization
   // (t / d) is the first keyframe's camera distance to the ground plane in metres; empty for PnP.
   std::optional<double> scale;
-  int homography_inliers = 0;                // summed over the keyframe pairs
-  std::vector<double> homography_indicator;  // eq. 21 of every inlier, normalized units
+  // Homography: the two measurements of that scale, eq. 8's (null with scale_source: plane, which
+  // runs no PnP) and the stereo points' plane distances' (null without enough stereo points).
+  std::optional<double> scale_eq8_m;
+  std::optional<double> scale_plane_m;
+  Vec3 bias_gyro_before_radps = Vec3::Zero();  // the IMU-only phase's, before the initializer
+  std::vector<PairDiagnostics> pairs;          // on success, oldest first
+  int homography_inliers = 0;                  // summed over the keyframe pairs
+  std::vector<double> homography_indicator;    // eq. 21 of every inlier, normalized units
   // Homography: keyframes whose velocity stayed the IMU-only one (fewer than
   // params.min_velocity_features tracked features for the motion field, or no IMU over their
   // velocity interval).

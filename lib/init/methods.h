@@ -29,8 +29,10 @@ std::optional<std::vector<SE3>> pnpCameraPoses(const InitParams& params,
 // Body poses T_w_b = T_w_c T_b_c^-1 of the camera poses.
 std::vector<SE3> bodyPoses(const std::vector<SE3>& T_w_c, const SE3& T_b_c);
 
-// Gyroscope bias of the visual attitudes (gyro_bias.h).
-Vec3 gyroBiasOfPoses(const std::vector<SE3>& T_w_b, const std::vector<WindowFrame>& window);
+// Gyroscope bias by params.gyro_bias: the visual attitudes' (gyro_bias.h), the IMU-only phase's
+// (window.front()'s) or the two fused.
+Vec3 gyroBiasOfPoses(const InitParams& params, const std::vector<SE3>& T_w_b,
+                     const std::vector<WindowFrame>& window);
 
 // Success: one state per frame at T_w_b and v_w_b with the calibrated gyroscope bias; the
 // accelerometer bias stays the state's (the back end estimates it).

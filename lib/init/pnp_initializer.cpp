@@ -43,7 +43,7 @@ InitResult initializePnp(const InitParams& params, const std::vector<WindowFrame
   const std::vector<SE3> T_w_b = bodyPoses(*T_w_c, calibration.cam0.T_b_c);
   std::vector<Vec3> v_w_b;
   for (const WindowFrame& f : window) v_w_b.push_back(f.state.v_w_b);
-  setStates(window, T_w_b, v_w_b, gyroBiasOfPoses(T_w_b, window), &result);
+  setStates(window, T_w_b, v_w_b, gyroBiasOfPoses(params, T_w_b, window), &result);
   return result;
 }
 

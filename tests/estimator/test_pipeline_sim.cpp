@@ -120,12 +120,36 @@ TEST_F(PipelineSim, PaperSystemInitializesWithTheHomography) {
     found = true;
     const double height_m = (s.p_w_b + s.q_w_b * calibration.cam0.T_b_c.translation()).z();
     EXPECT_NEAR(scale_m / height_m, 1.0, 0.1) << scale_m << " m against " << height_m << " m";
+    // The stereo points' plane distances measure the same height (the same 10 % bound).
+    EXPECT_NEAR(init["scale_plane_m"].as<double>() / height_m, 1.0, 0.1);
   }
   EXPECT_TRUE(found) << "no ground truth at the window's start";
+  EXPECT_EQ(init["scale_eq8_m"].as<double>(), scale_m);
+  // The diagnostics of the window's nine keyframe pairs; the paper replaces the alignment's
+  // gyro bias by the visual rotations'.
+  ASSERT_EQ(init["pairs"].size(), 9u);
+  int inliers = 0;
+  for (const YAML::Node& pair : init["pairs"]) {
+    inliers += pair["homography_inliers"].as<int>();
+    EXPECT_GE(pair["normal_to_prior_deg"].as<double>(), 0.0);
+    EXPECT_GE(pair["rotation_to_gyro_deg"].as<double>(), 0.0);
+  }
+  EXPECT_EQ(inliers, init["homography_inliers"].as<int>());
+  EXPECT_EQ(init["bias_gyro_before_radps"].size(), 3u);
+  EXPECT_NE(init["bias_gyro_radps"][0].as<double>(),
+            init["bias_gyro_before_radps"][0].as<double>());
 }
 
 TEST_F(PipelineSim, PnpBaselineHasNoScale) {
-  EXPECT_TRUE(outcome("configs/baseline.yaml").run_json["init"]["scale"].IsNull());
+  const YAML::Node init = outcome("configs/baseline.yaml").run_json["init"];
+  EXPECT_TRUE(init["scale"].IsNull());
+  EXPECT_TRUE(init["scale_eq8_m"].IsNull());
+  EXPECT_TRUE(init["scale_plane_m"].IsNull());
+  ASSERT_EQ(init["pairs"].size(), 9u);
+  for (const YAML::Node& pair : init["pairs"]) {
+    EXPECT_EQ(pair["homography_inliers"].as<int>(), 0);
+    EXPECT_TRUE(pair["normal_to_prior_deg"].IsNull());
+  }
 }
 
 TEST_F(PipelineSim, BaselineInitializesWithPnp) {

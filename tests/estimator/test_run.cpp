@@ -86,10 +86,12 @@ TEST_F(RunTest, WritesEveryOutput) {
   EXPECT_EQ(init["method"].as<std::string>(), "homography");
   EXPECT_FALSE(init["success"].as<bool>());
   for (const char* key : {"t_ns", "window_t_start_ns", "window_t_end_ns", "chosen_solution",
-                          "scale", "homography_inliers"}) {
+                          "scale", "homography_inliers", "scale_eq8_m", "scale_plane_m",
+                          "bias_gyro_before_radps", "bias_gyro_radps"}) {
     EXPECT_TRUE(init[key].IsNull()) << key;
   }
   EXPECT_EQ(init["homography_indicator"].size(), 0u);
+  EXPECT_EQ(init["pairs"].size(), 0u);
   EXPECT_EQ(json["counts"]["stereo_frames"].as<int>(), info_.frames);
   EXPECT_EQ(json["counts"]["imu_samples"].as<int>(), info_.imu_samples);
   EXPECT_EQ(json["counts"]["trajectory_rows"].as<int>(), info_.frames);

@@ -311,6 +311,107 @@ TEST(MotionField, TheIntervalsMidpointMatchesBackwardDifferences) {
   }
 }
 
+// The alignment's bias is good to ~3e-4 rad/s, the visual rotations' at 0.5 px to ~1e-2 rad/s
+// (HalfPixelNoise): `static` keeps the first, `visual` takes the second, `fused` weighs both by
+// their information and stays near the alignment's. Both methods, the same rule.
+TEST(GyroBias, StaticKeepsAndFusedWeighsTheAlignmentsBias) {
+  test::SyntheticOptions o;
+  o.noise_px = 0.5;
+  o.gyro_bias_radps = Vec3(0.004, -0.005, 0.006);
+  test::SyntheticWindow s = test::makeSyntheticWindow(o);
+  const Vec3 alignment_bias = o.gyro_bias_radps + Vec3(2e-4, -1e-4, 2e-4);
+  for (WindowFrame& f : s.window) {
+    f.state.bias_gyro_radps = alignment_bias;
+    f.bias_gyro_sigma_radps = 3e-4;
+  }
+  for (InitMethod method : {InitMethod::kHomography, InitMethod::kPnp}) {
+    InitParams p = params(method);
+    double error[3] = {0.0, 0.0, 0.0};
+    for (GyroBiasSource source :
+         {GyroBiasSource::kVisual, GyroBiasSource::kStatic, GyroBiasSource::kFused}) {
+      p.gyro_bias = source;
+      const InitResult r = initialize(p, s.window, s.calib, kGravity);
+      ASSERT_TRUE(r.success) << r.failure;
+      EXPECT_EQ(r.bias_gyro_before_radps, alignment_bias);
+      error[static_cast<int>(source)] = (r.bias.gyro_radps - o.gyro_bias_radps).norm();
+      if (source == GyroBiasSource::kStatic) {
+        EXPECT_EQ(r.bias.gyro_radps, alignment_bias);
+      }
+    }
+    std::printf("%s, 0.5 px, gyro bias error: visual %.2e, static %.2e, fused %.2e rad/s\n",
+                initMethodName(method), error[0], error[1], error[2]);
+    EXPECT_GT(error[0], 3e-3);
+    EXPECT_LT(error[2], 1e-3);
+    EXPECT_LT(error[2], error[0] / 5.0);
+  }
+  InitParams fused = params(InitMethod::kPnp);
+  fused.gyro_bias = GyroBiasSource::kFused;
+  s.window[0].bias_gyro_sigma_radps = 0.0;
+  EXPECT_THROW(initialize(fused, s.window, s.calib, kGravity), std::invalid_argument);
+}
+
+// scale_source: plane takes the scale from every keyframe's stereo points and runs no PnP: exact
+// on exact views, and it initializes where too few stereo points are seen again for PnP.
+TEST(HomographyInitializer, PlaneScaleNeedsNoPnp) {
+  test::SyntheticWindow s = test::makeSyntheticWindow(kInstantVelocities);
+  InitParams p = params(InitMethod::kHomography);
+  p.scale_source = ScaleSource::kPlane;
+  const InitResult r = initialize(p, s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  const Errors e = maxErrors(r, s);
+  EXPECT_LT(e.position_m, 1e-6);
+  EXPECT_LT(e.velocity_mps, 1e-5);
+  ASSERT_TRUE(r.scale && r.scale_plane_m);
+  EXPECT_NEAR(*r.scale, firstPlaneDistance(s), 1e-6);
+  EXPECT_EQ(*r.scale, *r.scale_plane_m);
+  EXPECT_FALSE(r.scale_eq8_m);
+  // Six stereo points per keyframe, each seen in its keyframe only: PnP finds at most six.
+  for (WindowFrame& f : s.window) {
+    int kept = 0;
+    for (auto& obs : f.features.features) {
+      if (obs.right && kept++ >= 6) obs.right.reset();
+    }
+  }
+  const InitResult eq8 = initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
+  EXPECT_FALSE(eq8.success);
+  EXPECT_NE(eq8.failure.find("PnP failed"), std::string::npos) << eq8.failure;
+  const InitResult plane = initialize(p, s.window, s.calib, kGravity);
+  ASSERT_TRUE(plane.success) << plane.failure;
+  EXPECT_NEAR(*plane.scale, firstPlaneDistance(s), 1e-6);
+  p.min_plane_points = 7;
+  const InitResult none = initialize(p, s.window, s.calib, kGravity);
+  EXPECT_FALSE(none.success);
+  EXPECT_NE(none.failure.find("no keyframe has 7 stereo points"), std::string::npos)
+      << none.failure;
+}
+
+// Per pair: the homography's inliers, its normal against eq. 4's prior (the IMU-only attitude,
+// exact at frame 0 and 0.01 rad off after), the initialized rotation against the gyro's.
+TEST(Initializers, PairDiagnostics) {
+  const test::SyntheticWindow s = test::makeSyntheticWindow(kInstantVelocities);
+  const InitResult h = initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
+  ASSERT_TRUE(h.success) << h.failure;
+  ASSERT_EQ(h.pairs.size(), s.window.size() - 1);
+  int inliers = 0;
+  for (const PairDiagnostics& pair : h.pairs) {
+    inliers += pair.homography_inliers;
+    ASSERT_TRUE(pair.normal_to_prior_deg);
+    EXPECT_LT(*pair.normal_to_prior_deg, 0.01 * 180.0 / M_PI + 1e-6);
+    EXPECT_LT(pair.rotation_to_gyro_deg, 1e-4);
+  }
+  EXPECT_LT(*h.pairs[0].normal_to_prior_deg, 1e-5);
+  EXPECT_GT(*h.pairs[1].normal_to_prior_deg, 0.1);
+  EXPECT_EQ(inliers, h.homography_inliers);
+  EXPECT_TRUE(h.scale_eq8_m && h.scale_plane_m);
+  const InitResult pnp = initialize(params(InitMethod::kPnp), s.window, s.calib, kGravity);
+  ASSERT_EQ(pnp.pairs.size(), s.window.size() - 1);
+  for (const PairDiagnostics& pair : pnp.pairs) {
+    EXPECT_EQ(pair.homography_inliers, 0);
+    EXPECT_FALSE(pair.normal_to_prior_deg);
+    EXPECT_LT(pair.rotation_to_gyro_deg, 1e-4);
+  }
+}
+
 TEST(Initializers, FailOnTooFewFeaturesOrNoStereo) {
   test::SyntheticWindow s = test::makeSyntheticWindow({});
   std::vector<WindowFrame> few = s.window;
