@@ -15,6 +15,8 @@ estimator:
     stereo_epipolar_px: 2.0
     stereo_min_depth_m: 0.1
     stereo_max_depth_m: 100.0
+    stereo_seed: infinity
+    stereo_equalize_gain: false
     keyframe_parallax_px: 10.0
     keyframe_min_tracks: 20
     coverage_grid_cols: 8

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/lie.h"
+#include "core/statistics.h"
 #include "core/time.h"
 
 namespace hvio::frontend {
@@ -54,6 +55,7 @@ FrameFeatures FeatureTracker::process(const StereoFrame& frame) {
   FrameFeatures out;
   out.t_ns = frame.t_ns;
   buildPyramid(frame.left, params_, &left_);
+  if (params_.stereo_equalize_gain) left_mean_ = cv::mean(frame.left)[0];
   if (has_previous_) trackTemporal(nsToSeconds(frame.t_ns - previous_t_ns_), &out.stats);
   detectNew(frame.left, &out.stats);
   out.features = tracks_;
@@ -153,19 +155,39 @@ void FeatureTracker::detectNew(const cv::Mat& left, FrameStats* stats) {
 void FeatureTracker::matchStereo(const cv::Mat& right, FrameFeatures* out) {
   if (out->features.empty()) return;
   const CameraModel& cam1 = calibration_.cam1.model;
+  const bool seed_tracks = params_.stereo_seed == FrontendParams::StereoSeed::kTrack;
   std::vector<cv::Point2f> points;
+  std::vector<cv::Point2f> at_infinity;
   std::vector<cv::Point2f> guess;
   for (const FeatureObservation& f : out->features) {
     points.push_back(toPoint(f.uv_px));
-    // Initial guess: the point at infinity, which undoes the rotation between the cameras.
+    // The point at infinity, which undoes the rotation between the cameras.
     Vec2 uv1 = f.uv_px;
     cam1.project(R_c1_c0_ * Vec3(f.xy.x(), f.xy.y(), 1.0), &uv1);
+    at_infinity.push_back(toPoint(uv1));
+    if (seed_tracks) {
+      const auto offset = stereo_offset_px_.find(f.id);
+      if (offset != stereo_offset_px_.end()) {
+        uv1 += offset->second;
+      } else if (median_stereo_offset_px_) {
+        uv1 += *median_stereo_offset_px_;
+      }
+    }
     guess.push_back(toPoint(uv1));
   }
-  buildPyramid(right, params_, &right_);
+  const double right_mean = params_.stereo_equalize_gain ? cv::mean(right)[0] : 0.0;
+  if (right_mean > 0.0) {
+    right.convertTo(equalized_right_, CV_8U, left_mean_ / right_mean);
+    buildPyramid(equalized_right_, params_, &right_);
+  } else {
+    buildPyramid(right, params_, &right_);
+  }
   std::vector<cv::Point2f> matched;
   const std::vector<bool> ok =
       trackForwardBackward(left_, right_, points, guess, params_, &matched);
+  std::unordered_map<int64_t, Vec2> offsets;
+  std::vector<double> offset_x;
+  std::vector<double> offset_y;
   for (size_t k = 0; k < ok.size(); ++k) {
     FeatureObservation& f = out->features[k];
     RightObservation r;
@@ -174,9 +196,19 @@ void FeatureTracker::matchStereo(const cv::Mat& right, FrameFeatures* out) {
     if (ok[k] && stereoConsistent(f.xy, r.xy)) {
       f.right = r;
       ++out->stats.stereo_matches;
+      if (seed_tracks) {
+        const Vec2 offset = r.uv_px - toVec(at_infinity[k]);
+        offsets[f.id] = offset;
+        offset_x.push_back(offset.x());
+        offset_y.push_back(offset.y());
+      }
     } else {
       ++out->stats.rejected_stereo;
     }
+  }
+  if (seed_tracks) {
+    stereo_offset_px_ = std::move(offsets);
+    if (!offset_x.empty()) median_stereo_offset_px_ = Vec2(median(offset_x), median(offset_y));
   }
 }
 

@@ -4,6 +4,7 @@
 // epipolar and depth test from the calibrated T_c0_c1, persistent ids and keyframe choice.
 #pragma once
 
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -45,6 +46,7 @@ class FeatureTracker {
   Pyramid left_;
   Pyramid previous_left_;
   Pyramid right_;
+  cv::Mat equalized_right_;  // stereo_equalize_gain: the right image scaled to the left's mean
   cv::Mat mask_;
   CornerDetector detector_;
   std::vector<cv::Point2f> corners_;
@@ -54,6 +56,11 @@ class FeatureTracker {
   int64_t next_id_ = 0;
   // Left normalized coordinates of the features of the last keyframe, by id.
   std::unordered_map<int64_t, Vec2> keyframe_xy_;
+  // stereo_seed: track: each feature's last right match's offset from its point at infinity,
+  // and the median of the last frame's offsets (none before the first match).
+  std::unordered_map<int64_t, Vec2> stereo_offset_px_;
+  std::optional<Vec2> median_stereo_offset_px_;
+  double left_mean_ = 0.0;  // stereo_equalize_gain: the left image's mean intensity
 };
 
 }  // namespace hvio::frontend

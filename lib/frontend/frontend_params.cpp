@@ -19,6 +19,11 @@ FrontendParams loadFrontendParams(const ConfigSection& s) {
   s.get("stereo_max_depth_m", &p.stereo_max_depth_m,
         Check<double>{[&p](double v) { return v > p.stereo_min_depth_m; },
                       "must be > stereo_min_depth_m"});
+  s.getEnum<FrontendParams::StereoSeed>("stereo_seed",
+                                        {{"infinity", FrontendParams::StereoSeed::kInfinity},
+                                         {"track", FrontendParams::StereoSeed::kTrack}},
+                                        &p.stereo_seed);
+  s.get("stereo_equalize_gain", &p.stereo_equalize_gain);
   s.get("keyframe_parallax_px", &p.keyframe_parallax_px, greaterThan(0.0));
   s.get("keyframe_min_tracks", &p.keyframe_min_tracks, atLeast(0));
   s.get("coverage_grid_cols", &p.coverage_grid_cols, greaterThan(0));

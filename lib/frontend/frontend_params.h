@@ -26,6 +26,16 @@ struct FrontendParams {
   double stereo_epipolar_px = 2.0;
   double stereo_min_depth_m = 0.1;
   double stereo_max_depth_m = 100.0;
+  // Where the right image's search starts (VINS-Fusion: at the left point, zero disparity;
+  // hvio: at infinity, which undoes the cameras' rotation). `track` starts a feature matched in
+  // the previous frame at its previous disparity and the others at the previous frame's median:
+  // at 1.1 m the disparity is ~37 px, which only the coarse pyramid levels reach from zero, where
+  // a low-contrast texture (the helipad's apron) is gone.
+  enum class StereoSeed { kInfinity, kTrack };
+  StereoSeed stereo_seed = StereoSeed::kInfinity;
+  // Scale the right image by the ratio of the two images' mean intensities before matching (the
+  // simulated right camera's gain differs by 4 %, ~6 DN against 3-5 DN of apron texture).
+  bool stereo_equalize_gain = false;
   // Keyframe when the average parallax to the last keyframe reaches keyframe_parallax_px or
   // fewer than keyframe_min_tracks of its features are still tracked (VINS-Fusion: 10 px, 20).
   double keyframe_parallax_px = 10.0;

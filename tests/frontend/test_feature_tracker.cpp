@@ -20,6 +20,8 @@ constexpr double kFocalPx = 400.0;
 constexpr double kBaselineM = 0.1;
 constexpr int64_t kT0Ns = 1'000'000'000'000'000;
 constexpr int64_t kFramePeriodNs = 50'000'000;  // 20 Hz
+constexpr double kDimmerRightGain = 0.96;
+constexpr int kSeedFrames = 10;
 
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -218,14 +220,67 @@ TEST_F(TrackerTest, RejectsImagesOfTheWrongSize) {
   EXPECT_THROW(tracker.process(f), std::invalid_argument);
 }
 
+// A right camera of 4 % lower gain over a low-contrast texture (+-8 DN about 128, the helipad's
+// apron): KLT has no brightness term, so the ~5 DN offset loses most matches; scaling the right
+// image to the left's mean intensity restores them (stereo_equalize_gain).
+TEST_F(TrackerTest, StereoGainEqualizationMatchesADimmerRightCamera) {
+  cv::Mat low_contrast;
+  texture_.convertTo(low_contrast, CV_8U, 16.0 / 255.0, 120.0);
+  const cv::Matx23d A = test::affine(kImage, 0, 0, 0);
+  const double disparity_px = 12.5;
+  const cv::Matx23d A_right(A(0, 0), A(0, 1), A(0, 2) - disparity_px, A(1, 0), A(1, 1), A(1, 2));
+  int matches[2] = {0, 0};
+  for (bool equalize : {false, true}) {
+    FrontendParams p = params_;
+    p.stereo_equalize_gain = equalize;
+    FeatureTracker tracker(p, calib_);
+    StereoFrame f;
+    f.t_ns = kT0Ns;
+    f.left = test::warpView(low_contrast, A, kImage);
+    test::warpView(low_contrast, A_right, kImage).convertTo(f.right, CV_8U, kDimmerRightGain);
+    matches[equalize] = tracker.process(f).stats.stereo_matches;
+  }
+  std::printf("right gain %.2f: %d stereo matches, %d with the gain equalized\n", kDimmerRightGain,
+              matches[0], matches[1]);
+  EXPECT_GT(matches[1], 130);
+  EXPECT_GT(matches[1], 2 * matches[0]);
+}
+
+// A disparity growing frame by frame (a descent) beyond what the pyramid reaches from infinity:
+// stereo_seed: track starts each feature at its previous disparity and keeps matching it.
+TEST_F(TrackerTest, StereoSeedFollowsAGrowingDisparity) {
+  int last_matches[2] = {0, 0};
+  for (bool seed : {false, true}) {
+    FrontendParams p = params_;
+    p.stereo_seed =
+        seed ? FrontendParams::StereoSeed::kTrack : FrontendParams::StereoSeed::kInfinity;
+    FeatureTracker tracker(p, calib_);
+    for (int k = 0; k <= kSeedFrames; ++k) {
+      last_matches[seed] = tracker.process(frame(k, test::affine(kImage, 0, 0, 0), 20.0 + 12.0 * k))
+                               .stats.stereo_matches;
+    }
+  }
+  std::printf("disparity %.0f px: %d stereo matches from infinity, %d seeded by the tracks\n",
+              20.0 + 12.0 * kSeedFrames, last_matches[0], last_matches[1]);
+  EXPECT_GT(last_matches[1], 100);
+  EXPECT_GT(last_matches[1], 2 * last_matches[0]);
+}
+
 TEST(FrontendParams, LoadsKeysAndRejectsBadValues) {
   const Config ok = Config::fromString("max_features: 77\nmin_distance_px: 12\n", "test.yaml");
   const FrontendParams p = loadFrontendParams(ok.root());
   EXPECT_EQ(p.max_features, 77);
   EXPECT_EQ(p.min_distance_px, 12.0);
   EXPECT_NO_THROW(ok.checkAllKeysUsed());
-  for (const char* bad : {"max_features: 0", "klt_window_px: 20", "quality_level: 1.5",
-                          "stereo_max_depth_m: 0.05", "max_features: many"}) {
+  EXPECT_EQ(p.stereo_seed, FrontendParams::StereoSeed::kInfinity);
+  EXPECT_FALSE(p.stereo_equalize_gain);
+  const FrontendParams stereo = loadFrontendParams(
+      Config::fromString("stereo_seed: track\nstereo_equalize_gain: true\n", "test.yaml").root());
+  EXPECT_EQ(stereo.stereo_seed, FrontendParams::StereoSeed::kTrack);
+  EXPECT_TRUE(stereo.stereo_equalize_gain);
+  for (const char* bad :
+       {"max_features: 0", "klt_window_px: 20", "quality_level: 1.5", "stereo_max_depth_m: 0.05",
+        "max_features: many", "stereo_seed: zero", "stereo_equalize_gain: 2"}) {
     const Config c = Config::fromString(bad, "test.yaml");
     EXPECT_THROW(loadFrontendParams(c.root()), InputError) << bad;
   }
