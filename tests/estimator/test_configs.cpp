@@ -52,6 +52,16 @@ TEST(EstimatorConfigs, PaperRefinedIsThePaperWithTheCorrections) {
   EXPECT_EQ(paper.pixel_deviation.mode, PixelDeviationMode::kDynamic);
   EXPECT_EQ(refined.pixel_deviation.mode, PixelDeviationMode::kPredicted);
   EXPECT_EQ(refined.backend.min_sigma_px, paper.backend.min_sigma_px);
+  EXPECT_EQ(paper.init.scale_source, init::ScaleSource::kEq8);
+  EXPECT_EQ(refined.init.scale_source, init::ScaleSource::kPlane);
+  EXPECT_EQ(refined.init.gyro_bias, paper.init.gyro_bias);
+  EXPECT_FALSE(paper.frontend.stereo_equalize_gain);
+  EXPECT_TRUE(refined.frontend.stereo_equalize_gain);
+  EXPECT_EQ(refined.frontend.stereo_seed, paper.frontend.stereo_seed);
+  // The baseline stays VINS-Fusion's: none of the corrections.
+  const EstimatorParams baseline = load("baseline.yaml");
+  EXPECT_EQ(baseline.init.gyro_bias, init::GyroBiasSource::kVisual);
+  EXPECT_FALSE(baseline.frontend.stereo_equalize_gain);
 }
 
 TEST(EstimatorConfigs, TheDefaultConfigListsTheDefaults) {
