@@ -34,6 +34,69 @@ TEST(CompareScript, BadArgumentsExitWithTwo) {
   }
 }
 
+// scripts/init_sweep.sh rejects bad arguments before it builds, simulates or writes anything.
+TEST(InitSweepScript, BadArgumentsExitWithTwo) {
+  const test::TempDir tmp;
+  const std::string out = tmp / "out";
+  for (const std::string args :
+       {"--bogus", "--seeds", "--seeds x", "--seeds '5 x'", "--update-results --check-results",
+        "--check-results --update-results", "a"}) {
+    const test::CliResult r = test::runCommand("bash scripts/init_sweep.sh " + args + " " + out);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_EQ(r.err.rfind("init_sweep.sh: ", 0), 0u) << args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  }
+}
+
+// scripts/init_table.py groups a start-height sweep's runs by config, height and take-off type:
+// medians over the initialized runs, the targets met over all of them.
+TEST(InitTable, MediansAndTargetsPerConfigHeightAndTakeoff) {
+  const test::TempDir tmp;
+  const auto metrics = [](double x, double pitch, double v) {
+    return "{\"initialized\": true, \"init_window\": {\"rmse_translation_m\": {\"x\": " +
+           std::to_string(x) +
+           ", \"y\": 0.01, \"z\": 0.01}, \"rmse_euler_deg\": {\"roll\": 0.2, \"pitch\": " +
+           std::to_string(pitch) + "}, \"rmse_velocity_mps\": {\"norm\": " + std::to_string(v) +
+           "}}}";
+  };
+  std::string runs;
+  const auto addRun = [&](const std::string& dataset, const std::string& config, double height,
+                          const std::string& metrics_json) {
+    const std::string dir = tmp / ("runs/" + dataset + "__" + config);
+    std::filesystem::create_directories(dir + "/eval");
+    if (!metrics_json.empty()) test::writeText(dir + "/eval/metrics.json", metrics_json);
+    const std::string h = std::to_string(height);
+    runs += std::string(runs.empty() ? "" : ", ") + "{\"dataset\": \"" + dataset +
+            "\", \"config\": \"" + config + "@estimator.init.start_height_m=" + h +
+            "\", \"overrides\": [\"estimator.init.start_height_m=" + h + "\"], \"run_dir\": \"" +
+            dir + "\"}";
+  };
+  addRun("vertical_helipad_s5", "paper", 0.5, metrics(0.02, 0.3, 0.05));
+  addRun("vertical_lawn_s5", "paper", 0.5, metrics(0.04, 0.7, 0.05));
+  addRun("vertical_asphalt_s5", "paper", 0.5, "");  // never initialized: no metrics
+  addRun("oblique_helipad_s5", "paper", 0.5, metrics(0.01, 0.2, 0.02));
+  test::writeText(tmp / "plan.json", "{\"runs\": [" + runs + "]}");
+  const test::CliResult r =
+      test::runCommand("/usr/bin/python3 scripts/init_table.py " + std::string(tmp.path()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| paper | 0.5 | vertical | 2/3 | 0.030 | 0.010 | 0.010 | 0.200 | 0.500 "
+                       "| 0.050 | 1/3 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| paper | 0.5 | oblique | 1/1 | 0.010 |"), std::string::npos) << r.out;
+  // Bad input: no plan, a run without the swept key.
+  EXPECT_EQ(test::runCommand("/usr/bin/python3 scripts/init_table.py " + tmp / "none").exit_code,
+            2);
+  test::writeText(tmp / "plan.json",
+                  "{\"runs\": [{\"dataset\": \"a\", \"config\": \"b\", "
+                  "\"run_dir\": \"c\"}]}");
+  const test::CliResult no_key =
+      test::runCommand("/usr/bin/python3 scripts/init_table.py " + std::string(tmp.path()));
+  EXPECT_EQ(no_key.exit_code, 2);
+  EXPECT_NE(no_key.err.find("has no estimator.init.start_height_m"), std::string::npos)
+      << no_key.err;
+}
+
 // scripts/results_section.py writes a compare.md into its section of a results file and checks
 // that section against a compare.md: a changed number fails, a changed real-time factor does not.
 TEST(ResultsSection, UpdateWritesTheTableAndCheckFailsOnAnyNumberButTheTiming) {
