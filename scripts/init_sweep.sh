@@ -6,7 +6,7 @@
 #   scripts/init_sweep.sh [--seeds "5 6"] [--update-results | --check-results] [OUT]
 #     (default OUT: results-init/)
 # --update-results / --check-results: as compare.sh, for the section `init_sweep.sh` of
-# docs/results.md (with other seeds than the default: `init_sweep.sh --seeds 5 6 7`).
+# docs/results.md (with other seeds than the default: `init_sweep.sh --seeds "5 6 7"`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seeds="5 6"
@@ -60,7 +60,11 @@ for seed in $seeds; do
 done
 "$hvio" -q compare "${datasets[@]}" --config configs/baseline.yaml --config configs/paper.yaml \
   --config configs/paper_refined.yaml --sweep estimator.init.start_height_m=0.3,0.5,1,2,3 \
-  --no-plots --no-report --out "$out" >/dev/null || [ $? -eq 1 ]  # 1: a run failed, its row says why
+  --no-plots --no-report --out "$out" >/dev/null || {
+  rc=$?
+  # 1: a run failed and its row says why; anything else stops here.
+  [ $rc -eq 1 ] || exit $rc
+}
 /usr/bin/python3 scripts/init_table.py "$out" >"$out/init_sweep.md"
 if [ -n "$results" ]; then
   key="init_sweep.sh"

@@ -51,18 +51,22 @@ def main(argv):
         return 2
     groups = {}
     order = []
-    for run in plan["runs"]:
-        heights = [o.split("=", 1)[1] for o in run.get("overrides", []) if o.startswith(KEY + "=")]
-        if len(heights) != 1:
-            sys.stderr.write(f"init_table.py: {plan_file}: run {run['run_dir']} has no {KEY}\n")
+    for n, run in enumerate(plan.get("runs", []) if isinstance(plan, dict) else []):
+        try:
+            heights = [o.split("=", 1)[1] for o in run.get("overrides", [])
+                       if o.startswith(KEY + "=")]
+            if len(heights) != 1:
+                raise ValueError(f"has no {KEY}")
+            key = (run["config"].split("@", 1)[0], float(heights[0]),
+                   run["dataset"].split("_", 1)[0])
+            run_dir = run["run_dir"]
+        except (AttributeError, KeyError, TypeError, ValueError) as e:
+            sys.stderr.write(f"init_table.py: {plan_file}: run {n}: {e}\n")
             return 2
-        config = run["config"].split("@", 1)[0]
-        kind = run["dataset"].split("_", 1)[0]
-        key = (config, float(heights[0]), kind)
         if key not in groups:
             groups[key] = []
             order.append(key)
-        groups[key].append(init_window(os.path.join(run["run_dir"], "eval", "metrics.json")))
+        groups[key].append(init_window(os.path.join(run_dir, "eval", "metrics.json")))
     configs = list(dict.fromkeys(k[0] for k in order))
     print(f"# Init window by {KEY}\n")
     print("| config | start height [m] | take-off | initialized | init RMSE x [m] | y [m] | z [m] "

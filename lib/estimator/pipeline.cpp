@@ -184,8 +184,13 @@ void Pipeline::addToInitWindow(const frontend::FrameFeatures& features, const Na
   frame.t_ns = features.t_ns;
   frame.features = features;
   frame.state = state;
-  frame.bias_gyro_sigma_radps = imu::gyroBiasSigmaRadps(
-      *imu_only_.alignment(), calibration_.imu.gyro_random_walk, frame.t_ns);
+  // The alignment's bias is known to its spread only at the first initialization from a start
+  // at rest; after a reset the state's bias is the back end's last, of unknown deviation.
+  const imu::StaticAlignment& alignment = *imu_only_.alignment();
+  if (!recovering_ && alignment.at_rest) {
+    frame.bias_gyro_sigma_radps =
+        imu::gyroBiasSigmaRadps(alignment, calibration_.imu.gyro_random_walk, frame.t_ns);
+  }
   if (previous_frame_t_ns_ && imu_buffer_.covers(*previous_frame_t_ns_, frame.t_ns)) {
     frame.imu_over_feature_interval = std::make_shared<imu::Preintegration>(
         imu_buffer_.integrate(*previous_frame_t_ns_, frame.t_ns, biasOf(state), calibration_.imu));

@@ -153,7 +153,11 @@ void FeatureTracker::detectNew(const cv::Mat& left, FrameStats* stats) {
 }
 
 void FeatureTracker::matchStereo(const cv::Mat& right, FrameFeatures* out) {
-  if (out->features.empty()) return;
+  if (out->features.empty()) {
+    stereo_offset_px_.clear();
+    median_stereo_offset_px_.reset();
+    return;
+  }
   const CameraModel& cam1 = calibration_.cam1.model;
   const bool seed_tracks = params_.stereo_seed == FrontendParams::StereoSeed::kTrack;
   std::vector<cv::Point2f> points;
@@ -208,6 +212,7 @@ void FeatureTracker::matchStereo(const cv::Mat& right, FrameFeatures* out) {
   }
   if (seed_tracks) {
     stereo_offset_px_ = std::move(offsets);
+    median_stereo_offset_px_.reset();
     if (!offset_x.empty()) median_stereo_offset_px_ = Vec2(median(offset_x), median(offset_y));
   }
 }

@@ -57,7 +57,7 @@ class FeatureTracker {
   // Left normalized coordinates of the features of the last keyframe, by id.
   std::unordered_map<int64_t, Vec2> keyframe_xy_;
   // stereo_seed: track: each feature's last right match's offset from its point at infinity,
-  // and the median of the last frame's offsets (none before the first match).
+  // and the median of the last frame's offsets (none when the last frame matched none).
   std::unordered_map<int64_t, Vec2> stereo_offset_px_;
   std::optional<Vec2> median_stereo_offset_px_;
   double left_mean_ = 0.0;  // stereo_equalize_gain: the left image's mean intensity

@@ -22,8 +22,10 @@ enum class ScaleSource {
 // What the initializers do with the gyroscope bias of the IMU-only phase (the static alignment).
 enum class GyroBiasSource {
   kVisual,  // replace it by the bias of the visual rotations (VINS-Mono/Fusion, the paper)
-  kStatic,  // keep it
-  kFused,   // the visual rotations' bias with the alignment's as a prior, each by its information
+  kStatic,  // keep it (after a reset: the back end's last)
+  // The visual rotations' bias with the alignment's as a prior, each by its information; without
+  // a known deviation of the alignment's (after a reset, a start not at rest) kVisual.
+  kFused,
 };
 
 struct InitParams {

@@ -23,7 +23,9 @@ Vec3 gyroBiasOfPoses(const InitParams& params, const std::vector<SE3>& T_w_b,
   std::vector<Quat> q_w_b;
   for (const SE3& T : T_w_b) q_w_b.push_back(T.quat());
   std::optional<GyroBiasPrior> prior;
-  if (params.gyro_bias == GyroBiasSource::kFused) {
+  // Fused with a prior of unknown deviation (after a reset, or a start not at rest): the
+  // visual rotations alone.
+  if (params.gyro_bias == GyroBiasSource::kFused && window.front().bias_gyro_sigma_radps > 0.0) {
     prior = GyroBiasPrior{window.front().bias_gyro_sigma_radps, params.visual_rotation_sigma_rad};
   }
   return solveGyroBias(q_w_b, window, prior);
@@ -73,10 +75,6 @@ InitResult initialize(const InitParams& params, const std::vector<WindowFrame>& 
       throw std::invalid_argument("initialize: keyframe times must increase (keyframe " +
                                   std::to_string(k) + ")");
     }
-  }
-  if (params.gyro_bias == GyroBiasSource::kFused && !(window.front().bias_gyro_sigma_radps > 0.0)) {
-    throw std::invalid_argument(
-        "initialize: gyro_bias: fused needs the first keyframe's bias_gyro_sigma_radps");
   }
   try {
     return params.method == InitMethod::kHomography

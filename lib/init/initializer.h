@@ -47,10 +47,12 @@ struct InitResult {
   // runs no PnP) and the stereo points' plane distances' (null without enough stereo points).
   std::optional<double> scale_eq8_m;
   std::optional<double> scale_plane_m;
-  Vec3 bias_gyro_before_radps = Vec3::Zero();  // the IMU-only phase's, before the initializer
-  std::vector<PairDiagnostics> pairs;          // on success, oldest first
-  int homography_inliers = 0;                  // summed over the keyframe pairs
-  std::vector<double> homography_indicator;    // eq. 21 of every inlier, normalized units
+  // The window's gyro bias before the initializer: the IMU-only phase's (after a reset the back
+  // end's last).
+  Vec3 bias_gyro_before_radps = Vec3::Zero();
+  std::vector<PairDiagnostics> pairs;        // on success, oldest first
+  int homography_inliers = 0;                // summed over the keyframe pairs
+  std::vector<double> homography_indicator;  // eq. 21 of every inlier, normalized units
   // Homography: keyframes whose velocity stayed the IMU-only one (fewer than
   // params.min_velocity_features tracked features for the motion field, or no IMU over their
   // velocity interval).

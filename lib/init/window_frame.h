@@ -18,8 +18,9 @@ struct WindowFrame {
   // The estimate at t_ns: IMU-only dead reckoning before initialization (paper Fig. 2, green),
   // then the initializer's and the back end's. Its biases are the current bias estimate.
   NavState state;
-  // Standard deviation (per axis) of state.bias_gyro_radps: for the IMU-only phase the static
-  // alignment's mean over its samples, grown by the bias random walk since. 0: not known.
+  // Standard deviation (per axis) of state.bias_gyro_radps: at the first initialization from a
+  // start at rest, the static alignment's mean over its samples grown by the bias random walk
+  // since; 0 (not known) otherwise, e.g. after a reset.
   double bias_gyro_sigma_radps = 0.0;
   // Pre-integrated IMU over the interval the front end measures the feature velocities on, from
   // the previous stereo frame to t_ns (at the state's biases); null when the IMU does not cover

@@ -95,6 +95,11 @@ TEST(InitTable, MediansAndTargetsPerConfigHeightAndTakeoff) {
   EXPECT_EQ(no_key.exit_code, 2);
   EXPECT_NE(no_key.err.find("has no estimator.init.start_height_m"), std::string::npos)
       << no_key.err;
+  test::writeText(tmp / "plan.json",
+                  "{\"runs\": [{\"overrides\": [\"estimator.init.start_height_m=x\"]}]}");
+  EXPECT_EQ(test::runCommand("/usr/bin/python3 scripts/init_table.py " + std::string(tmp.path()))
+                .exit_code,
+            2);
 }
 
 // scripts/results_section.py writes a compare.md into its section of a results file and checks

@@ -344,10 +344,25 @@ TEST(GyroBias, StaticKeepsAndFusedWeighsTheAlignmentsBias) {
     EXPECT_LT(error[2], 1e-3);
     EXPECT_LT(error[2], error[0] / 5.0);
   }
-  InitParams fused = params(InitMethod::kPnp);
-  fused.gyro_bias = GyroBiasSource::kFused;
-  s.window[0].bias_gyro_sigma_radps = 0.0;
-  EXPECT_THROW(initialize(fused, s.window, s.calib, kGravity), std::invalid_argument);
+  // The prior's weight decides: a loose prior gives the visual bias, comparable information a
+  // bias strictly between the two, an unknown deviation (0, after a reset) the visual bias.
+  InitParams p = params(InitMethod::kPnp);
+  p.gyro_bias = GyroBiasSource::kVisual;
+  const Vec3 visual = initialize(p, s.window, s.calib, kGravity).bias.gyro_radps;
+  p.gyro_bias = GyroBiasSource::kFused;
+  const auto fusedWithSigma = [&](double sigma_radps) {
+    s.window[0].bias_gyro_sigma_radps = sigma_radps;
+    const InitResult r = initialize(p, s.window, s.calib, kGravity);
+    EXPECT_TRUE(r.success) << r.failure;
+    return r.bias.gyro_radps;
+  };
+  EXPECT_LT((fusedWithSigma(1e3) - visual).norm(), 1e-9);
+  EXPECT_EQ(fusedWithSigma(0.0), visual);
+  const Vec3 between = fusedWithSigma(0.01);
+  const double span = (visual - alignment_bias).norm();
+  EXPECT_GT((between - visual).norm(), 0.05 * span);
+  EXPECT_GT((between - alignment_bias).norm(), 0.05 * span);
+  EXPECT_LT((between - visual).norm() + (between - alignment_bias).norm(), 1.2 * span);
 }
 
 // scale_source: plane takes the scale from every keyframe's stereo points and runs no PnP: exact
@@ -365,7 +380,8 @@ TEST(HomographyInitializer, PlaneScaleNeedsNoPnp) {
   EXPECT_NEAR(*r.scale, firstPlaneDistance(s), 1e-6);
   EXPECT_EQ(*r.scale, *r.scale_plane_m);
   EXPECT_FALSE(r.scale_eq8_m);
-  // Six stereo points per keyframe, each seen in its keyframe only: PnP finds at most six.
+  // Six stereo points per keyframe (the same ids in every keyframe): PnP finds at most six,
+  // fewer than min_pnp_points.
   for (WindowFrame& f : s.window) {
     int kept = 0;
     for (auto& obs : f.features.features) {
@@ -435,10 +451,14 @@ TEST(Initializers, FailOnTooFewFeaturesOrNoStereo) {
 TEST(HomographyInitializer, FallsBackToImuVelocityWithoutTrackedFeatures) {
   test::SyntheticWindow s = test::makeSyntheticWindow({});
   for (auto& obs : s.window[2].features.features) obs.age = 1;
+  // No IMU over keyframe 5's feature interval (the buffer did not cover it).
+  s.window[5].imu_over_feature_interval.reset();
   const InitResult r = initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
   ASSERT_TRUE(r.success) << r.failure;
-  EXPECT_EQ(r.imu_velocity_frames, 1);
+  EXPECT_EQ(r.imu_velocity_frames, 2);
   EXPECT_EQ(r.states[2].v_w_b, s.window[2].state.v_w_b);
+  EXPECT_EQ(r.states[5].v_w_b, s.window[5].state.v_w_b);
+  EXPECT_NE(r.states[4].v_w_b, s.window[4].state.v_w_b);
 }
 
 TEST(Initializers, ProgrammingErrorsThrow) {
