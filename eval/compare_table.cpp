@@ -85,7 +85,7 @@ std::vector<ConfigSummary> summarize(const std::vector<CompareRow>& rows) {
   const auto base = baselines(rows);
   const std::string first = rows.empty() ? "" : rows.front().config;
   const auto medianOf = [](const std::vector<double>& v) {
-    return v.empty() ? std::optional<double>() : std::optional<double>(median(v));
+    return v.empty() ? std::optional<double>() : std::optional<double>(sampleMedian(v));
   };
   std::vector<ConfigSummary> summaries;
   for (const std::string& config : configNames(rows)) {

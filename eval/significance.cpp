@@ -19,7 +19,7 @@ std::optional<Interval> bootstrapMedianInterval(const std::vector<double>& value
     // output but not the distribution's algorithm, and the table must not depend on the standard
     // library. The modulo bias is below n / 2^64.
     for (double& s : sample) s = values[rng() % n];
-    m = median(sample);
+    m = sampleMedian(sample);
   }
   std::sort(medians.begin(), medians.end());
   const size_t low = kBootstrapResamples / 40;  // 2.5 %

@@ -15,10 +15,10 @@ struct Interval {
   double high = 0.0;
 };
 
-// Percentile-bootstrap 95 % confidence interval of median(values) (core/statistics.h, the upper
-// median): kBootstrapResamples resamples of values with replacement, drawn from std::mt19937_64
-// seeded with `seed`; the interval is the 2.5th and 97.5th percentile of the resamples' medians
-// (their order statistics 251 and 9750 of 10000). Null for no values.
+// Percentile-bootstrap 95 % confidence interval of sampleMedian(values) (core/statistics.h):
+// kBootstrapResamples resamples of values with replacement, drawn from std::mt19937_64 seeded with
+// `seed`; the interval is the 2.5th and 97.5th percentile of the resamples' medians (their order
+// statistics 251 and 9750 of 10000). Null for no values.
 constexpr size_t kBootstrapResamples = 10000;
 constexpr uint64_t kBootstrapSeed = 20261220;  // fixed: the same table on every run
 std::optional<Interval> bootstrapMedianInterval(const std::vector<double>& values,

@@ -23,4 +23,15 @@ inline double quantile(std::vector<double> v, double q) {
 // The upper median of v (its middle element once sorted); 0 for an empty v.
 inline double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
+// The sample median of v, as numpy and evo report it: the middle element once sorted, the mean
+// of the two middle ones for an even count; 0 for an empty v. For the tables users compare.
+inline double sampleMedian(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t n = v.size();
+  const auto upper = v.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(v.begin(), upper, v.end());
+  if (n % 2 == 1) return *upper;
+  return 0.5 * (*upper + *std::max_element(v.begin(), upper));
+}
+
 }  // namespace hvio

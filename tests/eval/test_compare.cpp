@@ -88,12 +88,13 @@ TEST(Compare, TableAndChangeAgainstTheFirstConfigOnHandMadeMetrics) {
       << md;
   EXPECT_NE(md.find("- lawn / baseline: hvio run exited with 1"), std::string::npos) << md;
   // Over both datasets: the baseline ran once of twice; paper is better on the one dataset both
-  // have (takeoff, -50 %); the medians are upper medians (of 0.5 and 1: 1).
+  // have (takeoff, -50 %); the medians are sample medians (of 0.5 and 1: 0.75; of 0.0625 and 1:
+  // 0.531).
   EXPECT_NE(
       md.find("| baseline | 1/2 | 1/2 | 0.100 | 0.200 | 0.300 | 1.000 | 1.000 | 2.000 |  |  |"),
       std::string::npos)
       << md;
-  EXPECT_NE(md.find("| paper | 2/2 | 2/2 | 1.000 | 1.000 | 1.000 | 1.000 | 1.000 | 2.000 | -50.0 % "
+  EXPECT_NE(md.find("| paper | 2/2 | 2/2 | 0.531 | 0.510 | 0.531 | 0.750 | 1.000 | 2.000 | -50.0 % "
                     "| [-50.0, -50.0] % | 1/1 | 1.000 |"),
             std::string::npos)
       << md;
@@ -158,7 +159,8 @@ TEST(Compare, TexTableInThePapersLayout) {
 }
 
 // Six datasets, all with a lower ATE for paper: the exact two-sided Wilcoxon p is 2 / 2^6; the
-// upper median of the changes is -20 %, its bootstrap interval lies within their range.
+// sample median of the changes (-50, -40, -30, -20, -10, -5 %) is -25 %, its bootstrap interval
+// lies within their range.
 TEST(Compare, SummaryGivesTheIntervalAndTheWilcoxonP) {
   const hvio::test::TempDir tmp;
   const std::string dir = tmp.path();
@@ -178,7 +180,7 @@ TEST(Compare, SummaryGivesTheIntervalAndTheWilcoxonP) {
   const auto at = md.find("| paper | 6/6 |");
   ASSERT_NE(at, std::string::npos) << md;
   const std::string line = md.substr(at, md.find('\n', at) - at);
-  EXPECT_NE(line.find("| -20.0 % | ["), std::string::npos) << line;
+  EXPECT_NE(line.find("| -25.0 % | ["), std::string::npos) << line;
   EXPECT_NE(line.find("] % | 6/6 | 0.031 |"), std::string::npos) << line;
 }
 
