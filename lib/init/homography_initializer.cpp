@@ -51,13 +51,12 @@ std::optional<StereoDistance> stereoPlaneDistance(const frontend::FrameFeatures&
 // The scale s = d_0 from every keyframe's stereo plane distance d_k = s c_k: least squares
 // weighted by the number of points (the median's variance goes as 1 / n), over the keyframes
 // with at least min_points; nullopt if none has.
-std::optional<double> planeScale(const std::vector<WindowFrame>& window,
-                                 const std::vector<Vec3>& n_c, const std::vector<double>& c,
-                                 const SE3& T_c0_c1, int min_points) {
+std::optional<double> planeScale(const std::vector<std::optional<StereoDistance>>& distances,
+                                 const std::vector<double>& c, int min_points) {
   double numerator = 0.0;
   double denominator = 0.0;
-  for (size_t k = 0; k < window.size(); ++k) {
-    const auto d = stereoPlaneDistance(window[k].features, n_c[k], T_c0_c1);
+  for (size_t k = 0; k < distances.size(); ++k) {
+    const std::optional<StereoDistance>& d = distances[k];
     if (!d || d->points < min_points) continue;
     numerator += d->points * c[k] * d->d_m;
     denominator += d->points * c[k] * c[k];
@@ -153,7 +152,11 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
   }
   n_c.push_back(motions.back().R_cj_ci * motions.back().n_ci);
   const SE3 T_c0_c1 = calibration.T_c0_c1();
-  result.scale_plane_m = planeScale(window, n_c, c, T_c0_c1, params.min_plane_points);
+  std::vector<std::optional<StereoDistance>> distances;
+  for (size_t k = 0; k < window.size(); ++k) {
+    distances.push_back(stereoPlaneDistance(window[k].features, n_c[k], T_c0_c1));
+  }
+  result.scale_plane_m = planeScale(distances, c, params.min_plane_points);
   double s = 0.0;
   if (params.scale_source == ScaleSource::kPlane) {
     if (!result.scale_plane_m) {
@@ -181,7 +184,7 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
     }
     s = numerator / denominator;  // eq. 8
     result.scale_eq8_m = s;
-    const auto d_stereo = stereoPlaneDistance(window[0].features, motions[0].n_ci, T_c0_c1);
+    const std::optional<StereoDistance>& d_stereo = distances[0];
     // With OpenCV's normalization s is keyframe 0's distance to the plane, which its stereo
     // points measure independently.
     if (!(std::isfinite(s) && s > 0.0 && d_stereo &&
@@ -227,11 +230,8 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
     if (!v) ++result.imu_velocity_frames;
     v_w_b.push_back(v ? *v : window[k].state.v_w_b);
   }
-  setStates(window, T_w_b, v_w_b, bias_gyro, &result);
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    pairs[i].rotation_to_gyro_deg = result.pairs[i].rotation_to_gyro_deg;
-  }
   result.pairs = std::move(pairs);
+  setStates(window, T_w_b, v_w_b, bias_gyro, &result);
   return result;
 }
 

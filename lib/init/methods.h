@@ -35,7 +35,8 @@ Vec3 gyroBiasOfPoses(const InitParams& params, const std::vector<SE3>& T_w_b,
                      const std::vector<WindowFrame>& window);
 
 // Success: one state per frame at T_w_b and v_w_b with the calibrated gyroscope bias; the
-// accelerometer bias stays the state's (the back end estimates it).
+// accelerometer bias stays the state's (the back end estimates it). Also one result->pairs entry
+// per keyframe pair (kept if the method filled them) with its rotation_to_gyro_deg.
 void setStates(const std::vector<WindowFrame>& window, const std::vector<SE3>& T_w_b,
                const std::vector<Vec3>& v_w_b, const Vec3& bias_gyro, InitResult* result);
 

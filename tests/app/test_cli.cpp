@@ -17,35 +17,30 @@ TEST(Cli, HelpListsEverySubcommand) {
   }
 }
 
-// scripts/compare.sh rejects bad arguments before it builds, simulates or writes anything.
-TEST(CompareScript, BadArgumentsExitWithTwo) {
+// scripts/NAME rejects each of the bad argument lists with exit 2 and a message starting with
+// "NAME: ", before it builds, simulates or writes anything. Each case ends in an output folder,
+// so that a wrongly accepted one cannot write into the checkout.
+void expectScriptRejects(const std::string& name, const std::vector<std::string>& bad) {
   const test::TempDir tmp;
   const std::string out = tmp / "out";
-  // Each case ends in `out`, so that a wrongly accepted one cannot write into the checkout.
-  const std::vector<std::string> bad = {
-      "--bogus",           "--seeds",           "--seeds x",
-      "--seeds 0",         "--short --seeds 2", "--short --short",
-      "--seeds 2 --short", "--albedo-cache x",  "--update-results --check-results"};
   for (const std::string& args : bad) {
-    const test::CliResult r = test::runCommand("bash scripts/compare.sh " + args + " " + out);
+    const test::CliResult r = test::runCommand("bash scripts/" + name + " " + args + " " + out);
     EXPECT_EQ(r.exit_code, 2) << args;
-    EXPECT_EQ(r.err.rfind("compare.sh: ", 0), 0u) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind(name + ": ", 0), 0u) << args << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
   }
 }
 
-// scripts/init_sweep.sh rejects bad arguments before it builds, simulates or writes anything.
+TEST(CompareScript, BadArgumentsExitWithTwo) {
+  expectScriptRejects("compare.sh", {"--bogus", "--seeds", "--seeds x", "--seeds 0",
+                                     "--short --seeds 2", "--short --short", "--seeds 2 --short",
+                                     "--albedo-cache x", "--update-results --check-results"});
+}
+
 TEST(InitSweepScript, BadArgumentsExitWithTwo) {
-  const test::TempDir tmp;
-  const std::string out = tmp / "out";
-  for (const std::string args :
-       {"--bogus", "--seeds", "--seeds x", "--seeds '5 x'", "--update-results --check-results",
-        "--check-results --update-results", "a"}) {
-    const test::CliResult r = test::runCommand("bash scripts/init_sweep.sh " + args + " " + out);
-    EXPECT_EQ(r.exit_code, 2) << args;
-    EXPECT_EQ(r.err.rfind("init_sweep.sh: ", 0), 0u) << args << ": " << r.err;
-    EXPECT_FALSE(std::filesystem::exists(out)) << args;
-  }
+  expectScriptRejects("init_sweep.sh", {"--bogus", "--seeds", "--seeds x", "--seeds '5 x'",
+                                        "--update-results --check-results",
+                                        "--check-results --update-results", "a"});
 }
 
 // scripts/init_table.py groups a start-height sweep's runs by config, height and take-off type:

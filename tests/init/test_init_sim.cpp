@@ -149,29 +149,37 @@ void print(const char* name, const std::string& label, const Rmse& r) {
 
 // The motion field over each keyframe's feature interval (solveVelocityOverInterval) with the
 // true pose, rate, biases and plane: what the model and the front end's velocities leave, without
-// the initializer's pose and plane errors. RMSE over the window, m/s.
-double motionFieldErrorAtTruth(const SimWindow& w, const Vec3& g_w) {
+// the initializer's pose and plane errors. RMSE over the window, m/s. *at_end_mps: the same for the
+// field at the interval's end with its mean rate (solveVelocity), the model before the midpoint.
+double motionFieldErrorAtTruth(const SimWindow& w, const Vec3& g_w, double* at_end_mps) {
   double sum = 0.0;
+  double sum_end = 0.0;
   for (size_t k = 0; k < w.window.size(); ++k) {
     const NavState& t = w.truth[k];
     const SE3 T_w_b(t.q_w_b, t.p_w_b);
     const SE3 T_w_c = T_w_b * w.calib.cam0.T_b_c;
-    const MotionFieldFrame end{T_w_b, w.calib.cam0.T_b_c, Vec3::Zero(),
-                               T_w_c.rotation().transpose() * Vec3(0, 0, -1),
-                               T_w_c.translation().z() - w.ground_z_m};
+    const imu::Preintegration& interval = *w.window[k].imu_over_feature_interval;
+    const imu::PreintegratedDeltas deltas =
+        interval.corrected({t.bias_gyro_radps, t.bias_accel_mps2});
+    const MotionFieldFrame end{
+        T_w_b, w.calib.cam0.T_b_c, logQuat(deltas.q_i_j) / interval.dtSeconds(),
+        T_w_c.rotation().transpose() * Vec3(0, 0, -1), T_w_c.translation().z() - w.ground_z_m};
     std::vector<FeatureVelocity> features;
     for (const auto& f : w.window[k].features.features) {
       if (f.age > 1) features.push_back({f.xy, f.velocity_xy_per_s});
     }
-    const imu::Preintegration& interval = *w.window[k].imu_over_feature_interval;
-    const auto v = solveVelocityOverInterval(
-        end, interval.corrected({t.bias_gyro_radps, t.bias_accel_mps2}), interval.dtSeconds(), g_w,
-        features, t.v_w_b, InitParams().velocity_huber_px_per_s / w.calib.cam0.model.fu(),
-        InitParams().min_velocity_features);
-    if (!v) return INFINITY;
+    const double huber = InitParams().velocity_huber_px_per_s / w.calib.cam0.model.fu();
+    const int min_features = InitParams().min_velocity_features;
+    const auto v = solveVelocityOverInterval(end, deltas, interval.dtSeconds(), g_w, features,
+                                             t.v_w_b, huber, min_features);
+    const auto v_end = solveVelocity(end, features, t.v_w_b, huber, min_features);
+    if (!v || !v_end) return INFINITY;
     sum += (*v - t.v_w_b).squaredNorm();
+    sum_end += (*v_end - t.v_w_b).squaredNorm();
   }
-  return std::sqrt(sum / static_cast<double>(w.window.size()));
+  const double n = static_cast<double>(w.window.size());
+  *at_end_mps = std::sqrt(sum_end / n);
+  return std::sqrt(sum / n);
 }
 
 struct Measured {
@@ -202,9 +210,11 @@ Measured measure(const std::string& scenario, const std::string& scene, double d
   InitParams params;
   params.method = InitMethod::kHomography;
   m.homography = initialize(params, w.window, w.calib, g_w);
-  m.motion_field_at_truth_mps = motionFieldErrorAtTruth(w, g_w);
-  std::printf("%s motion field at the true states: velocity RMSE %.4f m/s\n", label.c_str(),
-              m.motion_field_at_truth_mps);
+  double at_end_mps = 0.0;
+  m.motion_field_at_truth_mps = motionFieldErrorAtTruth(w, g_w, &at_end_mps);
+  std::printf(
+      "%s motion field at the true states: velocity RMSE %.4f m/s (at the interval's end %.4f)\n",
+      label.c_str(), m.motion_field_at_truth_mps, at_end_mps);
   params.method = InitMethod::kPnp;
   m.pnp = initialize(params, w.window, w.calib, g_w);
   EXPECT_TRUE(m.homography.success) << m.homography.failure;
