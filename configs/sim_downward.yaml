@@ -38,12 +38,15 @@ estimator:
     max_scale_deviation: 0.5
     scale_source: eq8
     min_plane_points: 5
+    imu_scale_fallback: false
+    max_imu_scale_sigma: 0.05
     gyro_bias: visual
     visual_rotation_sigma_rad: 0.01
     homography_rotation: decomposition
     fix_prior_normal: false
     velocity_huber_px_per_s: 5.0
     min_velocity_features: 10
+    velocity_fusion: replace
   pixel_deviation:
     mode: dynamic
     fixed_px: 1.5

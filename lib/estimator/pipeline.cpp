@@ -190,6 +190,8 @@ void Pipeline::addToInitWindow(const frontend::FrameFeatures& features, const Na
   if (!recovering_ && alignment.at_rest) {
     frame.bias_gyro_sigma_radps =
         imu::gyroBiasSigmaRadps(alignment, calibration_.imu.gyro_random_walk, frame.t_ns);
+    frame.velocity_sigma_mps = imu::deadReckoningVelocitySigmaMps(
+        alignment, calibration_.imu, params_.imu.gravity_mps2, frame.t_ns);
   }
   if (previous_frame_t_ns_ && imu_buffer_.covers(*previous_frame_t_ns_, frame.t_ns)) {
     frame.imu_over_feature_interval = std::make_shared<imu::Preintegration>(
@@ -261,6 +263,9 @@ void Pipeline::tryInitialize() {
   init.homography_indicator = result.homography_indicator;
   init.scale_eq8_m = result.scale_eq8_m;
   init.scale_plane_m = result.scale_plane_m;
+  init.scale_imu_m = result.scale_imu_m;
+  init.scale_imu_sigma_m = result.scale_imu_sigma_m;
+  init.scale_source = result.scale_source;
   init.bias_gyro_before_radps = result.bias_gyro_before_radps;
   init.bias_gyro_radps = result.bias.gyro_radps;
   init.pairs = result.pairs;

@@ -76,6 +76,9 @@ Json initJson(const InitRecord& init) {
   out["homography_indicator"] = indicator;
   out["scale_eq8_m"] = Json(init.scale_eq8_m);
   out["scale_plane_m"] = Json(init.scale_plane_m);
+  out["scale_imu_m"] = Json(init.scale_imu_m);
+  out["scale_imu_sigma_m"] = Json(init.scale_imu_sigma_m);
+  out["scale_source"] = init.scale_source.empty() ? Json() : Json(init.scale_source);
   out["bias_gyro_before_radps"] =
       init.bias_gyro_before_radps ? vecToJson(*init.bias_gyro_before_radps) : Json();
   out["bias_gyro_radps"] = init.bias_gyro_radps ? vecToJson(*init.bias_gyro_radps) : Json();

@@ -44,10 +44,13 @@ struct InitRecord {
   std::optional<double> scale;
   std::optional<int> homography_inliers;
   std::vector<double> homography_indicator;  // eq. 21 per inlier
-  // init::InitResult's diagnostics: the scale's two measurements, the gyro bias before the
-  // initializer (the IMU-only phase's) and after, and per keyframe pair.
+  // init::InitResult's diagnostics: the scale's measurements and which one was used, the gyro
+  // bias before the initializer (the IMU-only phase's) and after, and per keyframe pair.
   std::optional<double> scale_eq8_m;
   std::optional<double> scale_plane_m;
+  std::optional<double> scale_imu_m;
+  std::optional<double> scale_imu_sigma_m;
+  std::string scale_source;
   std::optional<Vec3> bias_gyro_before_radps;
   std::optional<Vec3> bias_gyro_radps;
   std::vector<init::PairDiagnostics> pairs;

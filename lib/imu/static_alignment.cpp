@@ -26,6 +26,28 @@ double gyroBiasSigmaRadps(const StaticAlignment& alignment, double gyro_random_w
   return std::sqrt(mean_variance + gyro_random_walk * gyro_random_walk * t_s);
 }
 
+Vec3 deadReckoningVelocitySigmaMps(const StaticAlignment& alignment, const ImuCalibration& noise,
+                                   double gravity_mps2, int64_t t_ns) {
+  const double n = static_cast<double>(std::max<size_t>(alignment.num_samples, 1));
+  const double gyro_mean_var = alignment.gyro_std_radps * alignment.gyro_std_radps / 3.0 / n;
+  const double accel_mean_var = alignment.accel_std_mps2 * alignment.accel_std_mps2 / 3.0 / n;
+  const double t = std::max(0.0, nsToSeconds(t_ns - alignment.t_end_ns));
+  const double g2 = gravity_mps2 * gravity_mps2;
+  const double an2 = noise.accel_noise_density * noise.accel_noise_density;
+  const double aw2 = noise.accel_random_walk * noise.accel_random_walk;
+  const double gn2 = noise.gyro_noise_density * noise.gyro_noise_density;
+  const double gw2 = noise.gyro_random_walk * noise.gyro_random_walk;
+  // Every axis: white specific force (an^2 t), its bias random walk (aw^2 t^3 / 3) and the
+  // alignment's mean specific force (a constant error, as tilt or vertical bias).
+  const double common = an2 * t + aw2 * t * t * t / 3.0 + accel_mean_var * t * t;
+  // Horizontal: gravity tilted by the integrated rate error, a constant bias (g b t^2 / 2), the
+  // white rate (a tilt random walk, g^2 gn^2 t^3 / 3) and its bias random walk (g^2 gw^2 t^5 /
+  // 20).
+  const double tilt = g2 * (gyro_mean_var * std::pow(t, 4) / 4.0 + gn2 * std::pow(t, 3) / 3.0 +
+                            gw2 * std::pow(t, 5) / 20.0);
+  return Vec3(std::sqrt(common + tilt), std::sqrt(common + tilt), std::sqrt(common));
+}
+
 bool StaticAligner::add(const ImuSample& sample) {
   samples_.push_back(sample);
   return ready();
@@ -66,6 +88,7 @@ StaticAlignment StaticAligner::align() const {
   const Quat q_w_b = (Eigen::AngleAxisd(-yaw, Vec3::UnitZ()) * q_tilt).normalized();
 
   out.state.t_ns = samples_.front().t_ns;
+  out.t_end_ns = samples_.back().t_ns;
   out.state.q_w_b = q_w_b;
   out.state.bias_gyro_radps = gyro_mean;
   // Only the accelerometer bias along gravity is observable at rest (the rest is absorbed in the

@@ -8,13 +8,15 @@
 #include <optional>
 #include <vector>
 
+#include "core/calibration.h"
 #include "core/measurements.h"
 #include "imu/imu_params.h"
 
 namespace hvio::imu {
 
 struct StaticAlignment {
-  NavState state;  // at t_ns of the first sample: p = 0, v = 0, yaw = 0, biases
+  NavState state;        // at t_ns of the first sample: p = 0, v = 0, yaw = 0, biases
+  int64_t t_end_ns = 0;  // the last sample's time
   // Spread of the samples about their mean, sqrt(mean |x - mean|^2) over the three axes.
   double gyro_std_radps = 0.0;
   double accel_std_mps2 = 0.0;
@@ -26,6 +28,15 @@ struct StaticAlignment {
 // samples (their per-axis spread / sqrt(n), the rotor vibration included) and the bias random
 // walk since the first sample (gyro_random_walk, rad / s^2 / sqrt(Hz)).
 double gyroBiasSigmaRadps(const StaticAlignment& alignment, double gyro_random_walk, int64_t t_ns);
+
+// Standard deviation of the IMU-only dead reckoning's velocity at t_ns, per world axis (x, y
+// horizontal, z vertical), propagated from the alignment at rest: its mean specific force's
+// error (tilt and vertical bias) times t, its mean rate's error tilting gravity (g sigma t^2 / 2,
+// horizontal), and the noise densities and random walks of `noise` integrated over t, with t
+// from the alignment's last sample (over the rest the means absorb the noise: the velocity error
+// is zero at its end).
+Vec3 deadReckoningVelocitySigmaMps(const StaticAlignment& alignment, const ImuCalibration& noise,
+                                   double gravity_mps2, int64_t t_ns);
 
 class StaticAligner {
  public:

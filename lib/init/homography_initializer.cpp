@@ -14,6 +14,7 @@
 #include "init/geometry.h"
 #include "init/gyro_homography.h"
 #include "init/homography.h"
+#include "init/imu_scale.h"
 #include "init/methods.h"
 #include "init/motion_field.h"
 
@@ -157,53 +158,105 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
     distances.push_back(stereoPlaneDistance(window[k].features, n_c[k], T_c0_c1));
   }
   result.scale_plane_m = planeScale(distances, c, params.min_plane_points);
-  double s = 0.0;
-  if (params.scale_source == ScaleSource::kPlane) {
-    if (!result.scale_plane_m) {
-      return failed("scale: no keyframe has " + std::to_string(params.min_plane_points) +
-                    " stereo points");
+
+  // Eq. 6 at scale s: from the first keyframe's IMU-only pose; the rotations do not depend on s
+  // and the positions relative to camera 0 are s times those at s = 1.
+  const auto chain = [&](double s) {
+    std::vector<SE3> T_w_c{SE3(window[0].state.q_w_b, window[0].state.p_w_b) * T_b_c};
+    for (size_t i = 0; i < motions.size(); ++i) {
+      const Mat3 R_ci_cj = motions[i].R_cj_ci.transpose();
+      T_w_c.push_back(T_w_c[i] * SE3(R_ci_cj, Vec3(s * c[i] * t_bar_ci_cj[i])));
     }
-    s = *result.scale_plane_m;
-  } else {
+    return T_w_c;
+  };
+  {
+    // The attitudes rotate the specific force (~g) into the world, so their error weighs g
+    // against the window's acceleration of a few tenths of g: they are the gyro's from keyframe 0
+    // (as in the gyro-aided chain), not the decomposition's.
+    const imu::ImuBias bias{window[0].state.bias_gyro_radps, window[0].state.bias_accel_mps2};
+    const std::vector<SE3> T_w_c_unit = chain(1.0);
+    std::vector<Vec3> p_c0_ck_unit;
+    std::vector<Quat> q_w_b{window[0].state.q_w_b};
+    for (const SE3& T : T_w_c_unit) {
+      p_c0_ck_unit.push_back(T.translation() - T_w_c_unit[0].translation());
+    }
+    for (size_t k = 1; k < window.size(); ++k) {
+      q_w_b.push_back(q_w_b.back() * window[k].imu_from_previous->corrected(bias).q_i_j);
+    }
+    if (const auto imu =
+            alignScaleWithImu(p_c0_ck_unit, q_w_b, T_b_c.translation(), window, bias, g_w)) {
+      result.scale_imu_m = imu->s_m;
+      result.scale_imu_sigma_m = imu->sigma_m;
+    }
+  }
+
+  // The stereo measurement of the scale (eq. 8 or the plane distances), or why there is none.
+  std::string stereo_failure;
+  std::optional<double> s_stereo;
+  if (params.scale_source == ScaleSource::kPlane) {
+    s_stereo = result.scale_plane_m;
+    if (!s_stereo) {
+      stereo_failure =
+          "no keyframe has " + std::to_string(params.min_plane_points) + " stereo points";
+    }
+  } else if (params.scale_source == ScaleSource::kEq8) {
     // Eq. 6-8. PnP against the stereo points gives the metric camera poses T_w_c (eq. 6's
     // T_w_cj; the T_w_bi it is related to is the PnP estimate of keyframe i), so eq. 7's t_hat_i
     // = R_ci_w (t_w_cj - t_w_ci). Eq. 8 stacked over the window's pairs solves s: a keyframe
     // step of a few centimetres against PnP positions good to ~1-2 cm leaves a single pair's s
     // uncertain by tens of percent.
-    std::string failure;
-    const auto T_w_c_pnp = pnpCameraPoses(params, window, calibration, &failure);
-    if (!T_w_c_pnp) return failed("scale: " + failure);
-    double numerator = 0.0;
-    double denominator = 0.0;
-    for (size_t i = 0; i < motions.size(); ++i) {
-      const SE3& T_w_ci = (*T_w_c_pnp)[i];
-      const Vec3 t_hat = T_w_ci.inverse() * (*T_w_c_pnp)[i + 1].translation();  // eq. 7
-      const Vec3 a = c[i] * t_bar_ci_cj[i];
-      numerator += a.dot(t_hat);
-      denominator += a.squaredNorm();
+    if (const auto T_w_c_pnp = pnpCameraPoses(params, window, calibration, &stereo_failure)) {
+      double numerator = 0.0;
+      double denominator = 0.0;
+      for (size_t i = 0; i < motions.size(); ++i) {
+        const SE3& T_w_ci = (*T_w_c_pnp)[i];
+        const Vec3 t_hat = T_w_ci.inverse() * (*T_w_c_pnp)[i + 1].translation();  // eq. 7
+        const Vec3 a = c[i] * t_bar_ci_cj[i];
+        numerator += a.dot(t_hat);
+        denominator += a.squaredNorm();
+      }
+      const double s = numerator / denominator;  // eq. 8
+      result.scale_eq8_m = s;
+      const std::optional<StereoDistance>& d_stereo = distances[0];
+      // With OpenCV's normalization s is keyframe 0's distance to the plane, which its stereo
+      // points measure independently.
+      if (std::isfinite(s) && s > 0.0 && d_stereo &&
+          std::abs(s - d_stereo->d_m) <= params.max_scale_deviation * d_stereo->d_m) {
+        s_stereo = s;
+      } else {
+        stereo_failure =
+            std::to_string(s) + " m is not the stereo plane distance " +
+            (d_stereo ? std::to_string(d_stereo->d_m) + " m" : std::string("(no stereo points)"));
+      }
     }
-    s = numerator / denominator;  // eq. 8
-    result.scale_eq8_m = s;
-    const std::optional<StereoDistance>& d_stereo = distances[0];
-    // With OpenCV's normalization s is keyframe 0's distance to the plane, which its stereo
-    // points measure independently.
-    if (!(std::isfinite(s) && s > 0.0 && d_stereo &&
-          std::abs(s - d_stereo->d_m) <= params.max_scale_deviation * d_stereo->d_m)) {
-      return failed("scale " + std::to_string(s) + " m is not the stereo plane distance " +
-                    (d_stereo ? std::to_string(d_stereo->d_m) + " m" : "(no stereo points)"));
+  }
+  double s = 0.0;
+  if (s_stereo) {
+    s = *s_stereo;
+    result.scale_source = params.scale_source == ScaleSource::kPlane ? "plane" : "eq8";
+  } else if (params.scale_source == ScaleSource::kImu || params.imu_scale_fallback) {
+    if (!result.scale_imu_m) {
+      return failed("scale: " + (stereo_failure.empty() ? "" : stereo_failure + "; ") +
+                    "the IMU alignment does not determine it");
     }
+    if (*result.scale_imu_sigma_m > params.max_imu_scale_sigma * *result.scale_imu_m) {
+      return failed("scale: " + (stereo_failure.empty() ? "" : stereo_failure + "; ") +
+                    "the IMU's " + std::to_string(*result.scale_imu_m) + " m is uncertain by " +
+                    std::to_string(*result.scale_imu_sigma_m) + " m");
+    }
+    s = *result.scale_imu_m;
+    result.scale_source = "imu";
+  } else {
+    return failed("scale: " + stereo_failure);
   }
   result.scale = s;
-  spdlog::debug("homography init: scale {:.3f} m (eq. 8 {}, stereo planes {})", s,
-                result.scale_eq8_m ? std::to_string(*result.scale_eq8_m) : "-",
-                result.scale_plane_m ? std::to_string(*result.scale_plane_m) : "-");
+  spdlog::debug("homography init: scale {:.3f} m from {} (eq. 8 {}, stereo planes {}, IMU {})", s,
+                result.scale_source, result.scale_eq8_m ? std::to_string(*result.scale_eq8_m) : "-",
+                result.scale_plane_m ? std::to_string(*result.scale_plane_m) : "-",
+                result.scale_imu_m ? std::to_string(*result.scale_imu_m) : "-");
 
-  std::vector<SE3> T_w_c{SE3(window[0].state.q_w_b, window[0].state.p_w_b) * T_b_c};
+  const std::vector<SE3> T_w_c = chain(s);
   std::vector<Plane> planes;
-  for (size_t i = 0; i < motions.size(); ++i) {
-    const Mat3 R_ci_cj = motions[i].R_cj_ci.transpose();
-    T_w_c.push_back(T_w_c[i] * SE3(R_ci_cj, Vec3(s * c[i] * t_bar_ci_cj[i])));  // eq. 6
-  }
   for (size_t k = 0; k < window.size(); ++k) planes.push_back({n_c[k], s * c[k]});
 
   const std::vector<SE3> T_w_b = bodyPoses(T_w_c, T_b_c);
@@ -217,13 +270,21 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
     }
     const WindowFrame& f = window[k];
     std::optional<Vec3> v;
+    Mat3 P_field = Mat3::Zero();
     if (f.imu_over_feature_interval) {
       const imu::Preintegration& interval = *f.imu_over_feature_interval;
       const MotionFieldFrame end{T_w_b[k], T_b_c, Vec3::Zero(), planes[k].n_c, planes[k].d_m};
       v = solveVelocityOverInterval(end, interval.corrected({bias_gyro, f.state.bias_accel_mps2}),
                                     interval.dtSeconds(), g_w, features, f.state.v_w_b,
                                     params.velocity_huber_px_per_s / focal_px,
-                                    params.min_velocity_features);
+                                    params.min_velocity_features, &P_field);
+    }
+    // Fused with the IMU-only velocity by their covariances, v_imu + P_imu (P_imu + P_field)^-1
+    // (v_field - v_imu): the motion field's where its covariance vanishes (exact features).
+    if (v && params.velocity_fusion == VelocityFusion::kCovariance &&
+        f.velocity_sigma_mps.minCoeff() > 0.0) {
+      const Mat3 P_imu = f.velocity_sigma_mps.cwiseAbs2().asDiagonal();
+      v = Vec3(f.state.v_w_b + P_imu * (P_imu + P_field).ldlt().solve(*v - f.state.v_w_b));
     }
     // Too few tracked features for the motion field, or no IMU over their interval: keep the
     // IMU-only velocity.

@@ -17,10 +17,16 @@ InitParams loadInitParams(const ConfigSection& section) {
   section.get("homography_ransac_px", &p.homography_ransac_px, greaterThan(0.0));
   section.get("pnp_ransac_px", &p.pnp_ransac_px, greaterThan(0.0));
   section.get("max_scale_deviation", &p.max_scale_deviation, greaterThan(0.0));
-  section.getEnum<ScaleSource>("scale_source",
-                               {{"eq8", ScaleSource::kEq8}, {"plane", ScaleSource::kPlane}},
-                               &p.scale_source);
+  section.getEnum<ScaleSource>(
+      "scale_source",
+      {{"eq8", ScaleSource::kEq8}, {"plane", ScaleSource::kPlane}, {"imu", ScaleSource::kImu}},
+      &p.scale_source);
   section.get("min_plane_points", &p.min_plane_points, atLeast(1));
+  section.get(
+      "imu_scale_fallback", &p.imu_scale_fallback,
+      Check<bool>{[&p](bool fallback) { return !fallback || p.scale_source != ScaleSource::kImu; },
+                  "needs scale_source: eq8 or plane"});
+  section.get("max_imu_scale_sigma", &p.max_imu_scale_sigma, greaterThan(0.0));
   section.getEnum<GyroBiasSource>("gyro_bias",
                                   {{"visual", GyroBiasSource::kVisual},
                                    {"static", GyroBiasSource::kStatic},
@@ -40,6 +46,10 @@ InitParams loadInitParams(const ConfigSection& section) {
   section.get("velocity_huber_px_per_s", &p.velocity_huber_px_per_s, greaterThan(0.0));
   // Three unknowns of the velocity need at least two features (two equations each).
   section.get("min_velocity_features", &p.min_velocity_features, atLeast(2));
+  section.getEnum<VelocityFusion>(
+      "velocity_fusion",
+      {{"replace", VelocityFusion::kReplace}, {"covariance", VelocityFusion::kCovariance}},
+      &p.velocity_fusion);
   return p;
 }
 

@@ -17,6 +17,7 @@ enum class HomographyRotation {
 enum class ScaleSource {
   kEq8,    // eq. 6-8: the stereo PnP chain's translations (the paper as published)
   kPlane,  // the stereo points' distances to the plane of each keyframe, no PnP (hvio's)
+  kImu,    // the chain aligned with the pre-integrated IMU deltas, no stereo (hvio's, imu_scale.h)
 };
 
 // What the initializers do with the gyroscope bias of the IMU-only phase (the static alignment).
@@ -26,6 +27,12 @@ enum class GyroBiasSource {
   // The visual rotations' bias with the alignment's as a prior, each by its information; without
   // a known deviation of the alignment's (after a reset, a start not at rest) kVisual.
   kFused,
+};
+
+// What the homography method does with its motion-field velocity (eq. 9-14).
+enum class VelocityFusion {
+  kReplace,     // it replaces the IMU-only velocity (the paper)
+  kCovariance,  // it is fused with the IMU-only velocity by their covariances (hvio's)
 };
 
 struct InitParams {
@@ -55,6 +62,13 @@ struct InitParams {
   ScaleSource scale_source = ScaleSource::kEq8;
   // kPlane: a keyframe with fewer stereo points adds nothing to the scale; none: failure.
   int min_plane_points = 5;
+  // kEq8 or kPlane: where that scale fails (too few stereo points for PnP or the plane
+  // distances, or eq. 8 far from the stereo plane distance), take the IMU's instead of failing,
+  // so the homography path initializes where stereo sees too little (the paper's premise).
+  bool imu_scale_fallback = false;
+  // The IMU's scale is used only if its standard deviation (from the alignment's residuals) is
+  // at most this fraction of it: a window that hardly accelerates leaves it undetermined.
+  double max_imu_scale_sigma = 0.05;
   GyroBiasSource gyro_bias = GyroBiasSource::kVisual;
   // kFused: standard deviation of one keyframe pair's visual rotation (per axis). The
   // decomposition's is ~0.5 deg in a climb along the normal (lib/init/README.md), PnP's a few
@@ -72,6 +86,10 @@ struct InitParams {
   // IMU-only velocity.
   double velocity_huber_px_per_s = 5.0;
   int min_velocity_features = 10;
+  // kCovariance: the motion field's covariance (its residuals) against the dead reckoning's
+  // (WindowFrame::velocity_sigma_mps); where the latter is not known (after a reset, a start not
+  // at rest) the motion field replaces it.
+  VelocityFusion velocity_fusion = VelocityFusion::kReplace;
 };
 
 // "homography" or "pnp", as written in configs and run.json.

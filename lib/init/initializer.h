@@ -43,10 +43,15 @@ struct InitResult {
   // Homography: eq. 8's s, stacked over the window's pairs, which with OpenCV's normalization
   // (t / d) is the first keyframe's camera distance to the ground plane in metres; empty for PnP.
   std::optional<double> scale;
-  // Homography: the two measurements of that scale, eq. 8's (null with scale_source: plane, which
-  // runs no PnP) and the stereo points' plane distances' (null without enough stereo points).
+  // Homography: the measurements of that scale, eq. 8's (null unless scale_source: eq8, the only
+  // one that runs PnP), the stereo points' plane distances' (null without enough stereo points)
+  // and the IMU alignment's with its standard deviation (null where the window does not
+  // determine it); and which one `scale` is: "eq8", "plane" or "imu" (empty for PnP).
   std::optional<double> scale_eq8_m;
   std::optional<double> scale_plane_m;
+  std::optional<double> scale_imu_m;
+  std::optional<double> scale_imu_sigma_m;
+  std::string scale_source;
   // The window's gyro bias before the initializer: the IMU-only phase's (after a reset the back
   // end's last).
   Vec3 bias_gyro_before_radps = Vec3::Zero();

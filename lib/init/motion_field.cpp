@@ -28,14 +28,18 @@ std::optional<Vec2> predictedFeatureVelocity(const MotionFieldFrame& frame, cons
 
 std::optional<Vec3> solveVelocity(const MotionFieldFrame& frame,
                                   const std::vector<FeatureVelocity>& features, const Vec3& v_init,
-                                  double huber, int min_features) {
-  Vec3 v_w_b = v_init;
-  // Linear in v_w_b: each step is the exact weighted least-squares solution for the current
-  // Huber weights, so a few re-weightings converge.
-  for (int iteration = 0; iteration < 4; ++iteration) {
-    Mat3 A = Mat3::Zero();
-    Vec3 b = Vec3::Zero();
-    int used = 0;
+                                  double huber, int min_features, Mat3* covariance) {
+  // The weighted normal equations at v_w_b, their weighted squared residuals and the features
+  // used.
+  Mat3 A;
+  Vec3 b;
+  double weighted_r2 = 0.0;
+  int used = 0;
+  const auto linearize = [&](const Vec3& v_w_b) {
+    A.setZero();
+    b.setZero();
+    weighted_r2 = 0.0;
+    used = 0;
     for (const FeatureVelocity& f : features) {
       Mat23 J;
       const std::optional<Vec2> predicted = predictedFeatureVelocity(frame, f.xy, v_w_b, &J);
@@ -45,9 +49,20 @@ std::optional<Vec3> solveVelocity(const MotionFieldFrame& frame,
       const double weight = r.norm() <= huber ? 1.0 : huber / r.norm();
       A += weight * J.transpose() * J;
       b += weight * J.transpose() * r;
+      weighted_r2 += weight * r.squaredNorm();
     }
+  };
+  Vec3 v_w_b = v_init;
+  // Linear in v_w_b: each step is the exact weighted least-squares solution for the current
+  // Huber weights, so a few re-weightings converge.
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    linearize(v_w_b);
     if (used < min_features) return std::nullopt;
     v_w_b += A.ldlt().solve(b);
+  }
+  if (covariance) {
+    linearize(v_w_b);
+    *covariance = weighted_r2 / static_cast<double>(2 * used - 3) * A.inverse();
   }
   return v_w_b;
 }
@@ -56,7 +71,8 @@ std::optional<Vec3> solveVelocityOverInterval(const MotionFieldFrame& end,
                                               const imu::PreintegratedDeltas& interval, double dt_s,
                                               const Vec3& g_w,
                                               const std::vector<FeatureVelocity>& features,
-                                              const Vec3& v_init, double huber, int min_features) {
+                                              const Vec3& v_init, double huber, int min_features,
+                                              Mat3* covariance) {
   const Vec3 log_q_bp_b = logQuat(interval.q_i_j);
   const Quat q_w_b = end.T_w_b.quat();
   const Vec3 c_mean = -0.5 * dt_s * g_w +
@@ -78,7 +94,7 @@ std::optional<Vec3> solveVelocityOverInterval(const MotionFieldFrame& end,
     const SE3 T_w_c_mid = mid.T_w_b * end.T_b_c;
     mid.n_c = T_w_c_mid.rotation().transpose() * n_w;
     mid.d_m = end.d_m + n_w.dot(T_w_c_end.translation() - T_w_c_mid.translation());
-    const auto v = solveVelocity(mid, at_midpoint, v_mean, huber, min_features);
+    const auto v = solveVelocity(mid, at_midpoint, v_mean, huber, min_features, covariance);
     if (!v) return std::nullopt;
     v_mean = *v;
   }

@@ -32,10 +32,12 @@ std::optional<Vec2> predictedFeatureVelocity(const MotionFieldFrame& frame, cons
                                              const Vec3& v_w_b, Mat23* d_v_d_v_w_b = nullptr);
 
 // Eq. 14 with a Huber loss (threshold in normalized units per second), started from v_init:
-// nullopt when fewer than min_features features are usable.
+// nullopt when fewer than min_features features are usable. covariance (if not null): the
+// solution's, sigma^2 (J^T W J)^-1 with sigma^2 the weighted residuals' variance (the features'
+// noise only; the plane's and the attitude's errors are not in it).
 std::optional<Vec3> solveVelocity(const MotionFieldFrame& frame,
                                   const std::vector<FeatureVelocity>& features, const Vec3& v_init,
-                                  double huber, int min_features);
+                                  double huber, int min_features, Mat3* covariance = nullptr);
 
 // The body velocity at the end of a feature-velocity interval. The front end's velocity is a
 // backward difference over the interval from the previous frame, (xy(t) - xy(t - dt)) / dt: to
@@ -46,11 +48,12 @@ std::optional<Vec3> solveVelocity(const MotionFieldFrame& frame,
 // velocity is v_w_b + c with c = -g dt / 2 + R_w_bp (dp / dt - dv) (the pre-integration's
 // deltas, b_p the body at the interval's start), the midpoint attitude R_w_b Exp(-log(dq) / 2),
 // the rate log(dq) / dt, and the midpoint's plane distance moves by the camera's displacement
-// along the normal. nullopt as solveVelocity.
+// along the normal. nullopt and covariance as solveVelocity.
 std::optional<Vec3> solveVelocityOverInterval(const MotionFieldFrame& end,
                                               const imu::PreintegratedDeltas& interval, double dt_s,
                                               const Vec3& g_w,
                                               const std::vector<FeatureVelocity>& features,
-                                              const Vec3& v_init, double huber, int min_features);
+                                              const Vec3& v_init, double huber, int min_features,
+                                              Mat3* covariance = nullptr);
 
 }  // namespace hvio::init

@@ -22,6 +22,9 @@ struct WindowFrame {
   // start at rest, the static alignment's mean over its samples grown by the bias random walk
   // since; 0 (not known) otherwise, e.g. after a reset.
   double bias_gyro_sigma_radps = 0.0;
+  // Standard deviation of state.v_w_b per world axis, known at the same times: the dead
+  // reckoning's from the static alignment (imu::deadReckoningVelocitySigmaMps); 0 otherwise.
+  Vec3 velocity_sigma_mps = Vec3::Zero();
   // Pre-integrated IMU over the interval the front end measures the feature velocities on, from
   // the previous stereo frame to t_ns (at the state's biases); null when the IMU does not cover
   // it. The image velocity is a backward difference over that interval, so the motion field

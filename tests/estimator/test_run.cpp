@@ -85,9 +85,10 @@ TEST_F(RunTest, WritesEveryOutput) {
   const YAML::Node init = json["init"];
   EXPECT_EQ(init["method"].as<std::string>(), "homography");
   EXPECT_FALSE(init["success"].as<bool>());
-  for (const char* key : {"t_ns", "window_t_start_ns", "window_t_end_ns", "chosen_solution",
-                          "scale", "homography_inliers", "scale_eq8_m", "scale_plane_m",
-                          "bias_gyro_before_radps", "bias_gyro_radps"}) {
+  for (const char* key :
+       {"t_ns", "window_t_start_ns", "window_t_end_ns", "chosen_solution", "scale",
+        "homography_inliers", "scale_eq8_m", "scale_plane_m", "scale_imu_m", "scale_imu_sigma_m",
+        "scale_source", "bias_gyro_before_radps", "bias_gyro_radps"}) {
     EXPECT_TRUE(init[key].IsNull()) << key;
   }
   EXPECT_EQ(init["homography_indicator"].size(), 0u);

@@ -28,6 +28,18 @@ Mat3 yawOnly(const Mat3& M) {
   return Eigen::AngleAxisd(std::atan2(M(1, 0), M(0, 0)), Vec3::UnitZ()).toRotationMatrix();
 }
 
+// The alignment of the samples' first second, and *end: the dead reckoning from it to the last.
+StaticAlignment alignAndDeadReckon(const std::vector<ImuSample>& s, NavState* end) {
+  StaticAligner aligner{ImuParams()};
+  size_t k = 0;
+  while (!aligner.add(s[k])) ++k;
+  const StaticAlignment a = aligner.align();
+  ImuPropagator prop(a.state, s.front(), Vec3(0, 0, -9.81));
+  for (size_t n = 1; n < s.size(); ++n) prop.propagate(s[n]);
+  *end = prop.state();
+  return a;
+}
+
 TEST(ImuPropagator, FollowsANoiseFreeTrajectory) {
   const test::AnalyticTrajectory traj;
   const std::vector<ImuSample> s = traj.samples(0.0, 5.0, kRateHz, kT0Ns);
@@ -104,14 +116,10 @@ TEST(ImuOnly, DeadReckoningDriftOverFiveSeconds) {
   for (int seed = 0; seed < kSeeds; ++seed) {
     const std::vector<ImuSample> s = test::addImuNoise(
         clean, noise, Vec3(0.003, -0.002, 0.001), Vec3(0, 0, 0.03), static_cast<unsigned>(seed));
-    StaticAligner aligner{ImuParams()};
-    size_t k = 0;
-    while (!aligner.add(s[k])) ++k;
-    const StaticAlignment a = aligner.align();
-    ImuPropagator prop(a.state, s.front(), Vec3(0, 0, -9.81));
-    for (size_t n = 1; n < s.size(); ++n) prop.propagate(s[n]);
+    NavState end;
+    const StaticAlignment a = alignAndDeadReckon(s, &end);
     const Vec3 truth = yawOnly(alignedFromTruth(a)) * traj.position(5.0);
-    const double drift = (prop.state().p_w_b - truth).norm();
+    const double drift = (end.p_w_b - truth).norm();
     sum_sq += drift * drift;
     worst = std::max(worst, drift);
   }
@@ -128,6 +136,42 @@ TEST(ImuOnly, DeadReckoningDriftOverFiveSeconds) {
   // below 0.6 m.
   EXPECT_LT(rms, 0.3);
   EXPECT_LT(worst, 0.6);
+}
+
+// The dead reckoning's velocity deviation of deadReckoningVelocitySigmaMps against Monte Carlo:
+// at rest (the truth's velocity is zero in any world), 1 s of alignment, 5 s of dead reckoning.
+TEST(ImuOnly, VelocitySigmaMatchesMonteCarlo) {
+  const ImuCalibration noise;
+  const Quat q_w_b = expQuat(Vec3(0.05, -0.03, 0.4));
+  std::vector<ImuSample> clean;
+  for (int k = 0; k <= 5 * static_cast<int>(kRateHz); ++k) {
+    ImuSample s;
+    s.t_ns = kT0Ns + secondsToNs(k / kRateHz);
+    s.a_b_mps2 = q_w_b.conjugate() * Vec3(0, 0, 9.81);
+    clean.push_back(s);
+  }
+  constexpr int kSeeds = 300;
+  Vec3 sum_sq = Vec3::Zero();
+  Vec3 predicted = Vec3::Zero();
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const std::vector<ImuSample> s = test::addImuNoise(
+        clean, noise, Vec3(0.003, -0.002, 0.001), Vec3(0.02, 0, 0.03), static_cast<unsigned>(seed));
+    NavState end;
+    const StaticAlignment a = alignAndDeadReckon(s, &end);
+    sum_sq += end.v_w_b.cwiseAbs2();
+    predicted = deadReckoningVelocitySigmaMps(a, noise, 9.81, s.back().t_ns);
+  }
+  const Vec3 rms = (sum_sq / kSeeds).cwiseSqrt();
+  std::printf(
+      "dead-reckoning velocity after 5 s, %d seeds: rms %.4f %.4f %.4f, predicted %.4f "
+      "%.4f %.4f m/s\n",
+      kSeeds, rms.x(), rms.y(), rms.z(), predicted.x(), predicted.y(), predicted.z());
+  // 300 seeds estimate a deviation to ~4 % (1 sigma); the model is first order (the rest's noise
+  // is taken as absorbed by the means). Bounds: 25 %.
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_GT(rms(axis), 0.75 * predicted(axis)) << axis;
+    EXPECT_LT(rms(axis), 1.25 * predicted(axis)) << axis;
+  }
 }
 
 }  // namespace

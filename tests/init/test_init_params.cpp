@@ -36,6 +36,11 @@ TEST(InitParams, DefaultsAreTheDefaultConfigs) {
   EXPECT_EQ(code.gyro_bias, GyroBiasSource::kVisual);
   EXPECT_EQ(file.velocity_huber_px_per_s, code.velocity_huber_px_per_s);
   EXPECT_EQ(file.min_velocity_features, code.min_velocity_features);
+  EXPECT_EQ(file.imu_scale_fallback, code.imu_scale_fallback);
+  EXPECT_EQ(file.max_imu_scale_sigma, code.max_imu_scale_sigma);
+  EXPECT_EQ(file.velocity_fusion, code.velocity_fusion);
+  EXPECT_FALSE(code.imu_scale_fallback);
+  EXPECT_EQ(code.velocity_fusion, VelocityFusion::kReplace);
   const InitParams p = load("estimator: {init: {method: pnp, homography_ransac_px: 2.5}}");
   EXPECT_EQ(p.method, InitMethod::kPnp);
   EXPECT_EQ(p.homography_ransac_px, 2.5);
@@ -47,6 +52,14 @@ TEST(InitParams, DefaultsAreTheDefaultConfigs) {
   EXPECT_EQ(r.scale_source, ScaleSource::kPlane);
   EXPECT_EQ(r.gyro_bias, GyroBiasSource::kFused);
   EXPECT_EQ(load("estimator: {init: {gyro_bias: static}}").gyro_bias, GyroBiasSource::kStatic);
+  const InitParams i = load(
+      "estimator: {init: {scale_source: imu, max_imu_scale_sigma: 0.1, velocity_fusion: "
+      "covariance}}");
+  EXPECT_EQ(i.scale_source, ScaleSource::kImu);
+  EXPECT_EQ(i.max_imu_scale_sigma, 0.1);
+  EXPECT_EQ(i.velocity_fusion, VelocityFusion::kCovariance);
+  EXPECT_TRUE(load("estimator: {init: {scale_source: plane, imu_scale_fallback: true}}")
+                  .imu_scale_fallback);
 }
 
 TEST(InitParams, BadValuesNameTheKey) {
@@ -55,11 +68,17 @@ TEST(InitParams, BadValuesNameTheKey) {
         "pnp_ransac_px: -2", "max_scale_deviation: 0", "velocity_huber_px_per_s: 0",
         "min_velocity_features: 1", "homography_rotation: imu", "fix_prior_normal: 3",
         "fix_prior_normal: true", "scale_source: pnp", "min_plane_points: 0", "gyro_bias: imu",
-        "visual_rotation_sigma_rad: 0"}) {
+        "visual_rotation_sigma_rad: 0", "max_imu_scale_sigma: 0", "velocity_fusion: kalman",
+        "imu_scale_fallback: 1"}) {
     const std::string name = key.substr(0, key.find(':'));
     const InputError e = test::expectInputError([&] { load("estimator: {init: {" + key + "}}"); });
     EXPECT_NE(std::string(e.what()).find("estimator.init." + name), std::string::npos) << e.what();
   }
+  // The IMU's scale as the fallback of itself is a mistake.
+  const InputError e = test::expectInputError(
+      [] { load("estimator: {init: {scale_source: imu, imu_scale_fallback: true}}"); });
+  EXPECT_NE(std::string(e.what()).find("needs scale_source: eq8 or plane"), std::string::npos)
+      << e.what();
 }
 
 }  // namespace

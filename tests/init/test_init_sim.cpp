@@ -189,6 +189,11 @@ struct Measured {
   Rmse homography_rmse;
   double motion_field_at_truth_mps = 0.0;
   Rmse pnp_rmse;
+  // The window without its right-camera observations: PnP, and the gyro-aided homography with
+  // the plane scale falling back to the IMU's.
+  InitResult pnp_no_stereo;
+  InitResult imu_scale_no_stereo;
+  Rmse imu_scale_rmse;
 };
 
 Measured measure(const std::string& scenario, const std::string& scene, double duration_s) {
@@ -231,6 +236,25 @@ Measured measure(const std::string& scenario, const std::string& scene, double d
     m.pnp_rmse = rmse(m.pnp.states, w.truth);
     print(label.c_str(), "pnp", m.pnp_rmse);
   }
+  std::vector<WindowFrame> mono = w.window;
+  for (WindowFrame& f : mono) {
+    for (frontend::FeatureObservation& obs : f.features.features) obs.right.reset();
+  }
+  m.pnp_no_stereo = initialize(params, mono, w.calib, g_w);
+  params.method = InitMethod::kHomography;
+  params.homography_rotation = HomographyRotation::kGyro;
+  params.scale_source = ScaleSource::kPlane;
+  params.imu_scale_fallback = true;
+  m.imu_scale_no_stereo = initialize(params, mono, w.calib, g_w);
+  if (m.imu_scale_no_stereo.success) {
+    m.imu_scale_rmse = rmse(m.imu_scale_no_stereo.states, w.truth);
+    print(label.c_str(), "no stereo, IMU scale", m.imu_scale_rmse);
+    std::printf(
+        "%s no stereo: IMU scale %.3f m (sigma %.3f), stereo plane scale %s m\n", label.c_str(),
+        m.imu_scale_no_stereo.scale.value_or(0.0),
+        m.imu_scale_no_stereo.scale_imu_sigma_m.value_or(0.0),
+        m.homography.scale_plane_m ? std::to_string(*m.homography.scale_plane_m).c_str() : "-");
+  }
   return m;
 }
 
@@ -257,6 +281,29 @@ void expectAccurate(const Measured& m) {
   EXPECT_LT(m.pnp_rmse.relative_position_m, 0.25);
 }
 
+// Without stereo PnP has nothing to work on, while the homography chain scaled by the IMU
+// alignment initializes (the paper's premise). Its scale against the stereo plane distances of
+// the same window (good to ~1 %): measured 0.85-1.10 on the sixteen take-offs of
+// lib/init/README.md, where the alignment's own deviation is at most 5 % (max_imu_scale_sigma);
+// bound 20 %. Positions: ~1 m in the window, at most 20 % scale error: bound 0.25 m. The oblique
+// take-offs' windows last 0.45 s of a nearly steady climb, which does not determine the scale
+// (the alignment's deviation is 17-50 % of it): the gate rejects it, and in the pipeline a later
+// window initializes.
+void expectImuScaleWithoutStereo(const Measured& m, bool determined) {
+  EXPECT_FALSE(m.pnp_no_stereo.success);
+  if (!determined) {
+    EXPECT_FALSE(m.imu_scale_no_stereo.success);
+    EXPECT_NE(m.imu_scale_no_stereo.failure.find("is uncertain by"), std::string::npos)
+        << m.imu_scale_no_stereo.failure;
+    return;
+  }
+  ASSERT_TRUE(m.imu_scale_no_stereo.success) << m.imu_scale_no_stereo.failure;
+  EXPECT_EQ(m.imu_scale_no_stereo.scale_source, "imu");
+  ASSERT_TRUE(m.homography.scale_plane_m);
+  EXPECT_NEAR(*m.imu_scale_no_stereo.scale / *m.homography.scale_plane_m, 1.0, 0.2);
+  EXPECT_LT(m.imu_scale_rmse.relative_position_m, 0.25);
+}
+
 // On the plane scenes the motion field at the true states is limited by the front end's
 // velocities (0.15 px median track error over 50 ms: ~3 px/s per feature, ~0.01 m/s over 100
 // features at 1-2 m) and the second-order remainder of the midpoint (~2e-4 m/s): bound 0.05 m/s.
@@ -270,22 +317,27 @@ TEST(InitOnSimulation, VerticalTakeoffHelipad) {
   const Measured m = measure("vertical_takeoff", "helipad", 7.0);
   expectAccurate(m);
   expectMotionFieldAtTruth(m);
+  expectImuScaleWithoutStereo(m, true);
 }
 
 TEST(InitOnSimulation, VerticalTakeoffAsphalt) {
   const Measured m = measure("vertical_takeoff", "asphalt", 7.0);
   expectAccurate(m);
   expectMotionFieldAtTruth(m);
+  expectImuScaleWithoutStereo(m, true);
 }
 
 TEST(InitOnSimulation, ObliqueTakeoffHelipad) {
   const Measured m = measure("oblique_takeoff", "helipad", 6.0);
   expectAccurate(m);
   expectMotionFieldAtTruth(m);
+  expectImuScaleWithoutStereo(m, false);
 }
 
 TEST(InitOnSimulation, ObliqueTakeoffLawn) {
-  expectAccurate(measure("oblique_takeoff", "lawn", 6.0));
+  const Measured m = measure("oblique_takeoff", "lawn", 6.0);
+  expectAccurate(m);
+  expectImuScaleWithoutStereo(m, false);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/time.h"
+#include "init/imu_scale.h"
 #include "init/initializer.h"
 #include "init/motion_field.h"
 #include "synthetic_window.h"
@@ -38,6 +40,12 @@ Errors maxErrors(const InitResult& r, const test::SyntheticWindow& s) {
 InitParams params(InitMethod method) {
   InitParams p;
   p.method = method;
+  return p;
+}
+
+InitParams homographyScaledBy(ScaleSource source) {
+  InitParams p = params(InitMethod::kHomography);
+  p.scale_source = source;
   return p;
 }
 
@@ -369,8 +377,7 @@ TEST(GyroBias, StaticKeepsAndFusedWeighsTheAlignmentsBias) {
 // on exact views, and it initializes where too few stereo points are seen again for PnP.
 TEST(HomographyInitializer, PlaneScaleNeedsNoPnp) {
   test::SyntheticWindow s = test::makeSyntheticWindow(kInstantVelocities);
-  InitParams p = params(InitMethod::kHomography);
-  p.scale_source = ScaleSource::kPlane;
+  InitParams p = homographyScaledBy(ScaleSource::kPlane);
   const InitResult r = initialize(p, s.window, s.calib, kGravity);
   ASSERT_TRUE(r.success) << r.failure;
   const Errors e = maxErrors(r, s);
@@ -399,6 +406,127 @@ TEST(HomographyInitializer, PlaneScaleNeedsNoPnp) {
   EXPECT_FALSE(none.success);
   EXPECT_NE(none.failure.find("no keyframe has 7 stereo points"), std::string::npos)
       << none.failure;
+}
+
+// scale_source: imu aligns the up-to-scale chain with the pre-integrated IMU and needs no stereo
+// point: exact on exact views (the synthetic climb accelerates at 0.55 m/s^2); without any
+// stereo point eq. 8 fails on PnP, and with imu_scale_fallback it takes the IMU's scale.
+TEST(HomographyInitializer, ImuScaleNeedsNoStereo) {
+  test::SyntheticWindow s = test::makeSyntheticWindow(kInstantVelocities);
+  InitParams p = homographyScaledBy(ScaleSource::kImu);
+  const InitResult r = initialize(p, s.window, s.calib, kGravity);
+  ASSERT_TRUE(r.success) << r.failure;
+  ASSERT_TRUE(r.scale && r.scale_imu_m && r.scale_imu_sigma_m);
+  std::printf("IMU scale, noise-free: %.6f m (truth %.6f), sigma %.2e m\n", *r.scale_imu_m,
+              firstPlaneDistance(s), *r.scale_imu_sigma_m);
+  // What remains is the mid-point rule's integration error over the 0.2 s pairs (5 ms steps).
+  EXPECT_NEAR(*r.scale, firstPlaneDistance(s), 1e-4);
+  EXPECT_EQ(r.scale_source, "imu");
+  EXPECT_LT(maxErrors(r, s).position_m, 1e-4);
+  for (WindowFrame& f : s.window) {
+    for (auto& obs : f.features.features) obs.right.reset();
+  }
+  const InitResult stereo_only =
+      initialize(params(InitMethod::kHomography), s.window, s.calib, kGravity);
+  EXPECT_FALSE(stereo_only.success);
+  EXPECT_NE(stereo_only.failure.find("PnP failed on 0"), std::string::npos) << stereo_only.failure;
+  for (ScaleSource source : {ScaleSource::kEq8, ScaleSource::kPlane}) {
+    InitParams fallback = homographyScaledBy(source);
+    fallback.imu_scale_fallback = true;
+    const InitResult f = initialize(fallback, s.window, s.calib, kGravity);
+    ASSERT_TRUE(f.success) << f.failure;
+    EXPECT_EQ(f.scale_source, "imu");
+    EXPECT_EQ(*f.scale, *r.scale);
+    EXPECT_FALSE(f.scale_plane_m);
+  }
+  // With 0.5 px, on the gyro-aided chain (the decomposition's translations are off by ~0.14 m
+  // here, HalfPixelNoise): the scale within three of its deviations; a bound on the deviation
+  // below it fails.
+  p.homography_rotation = HomographyRotation::kGyro;
+  test::SyntheticOptions noisy;
+  noisy.noise_px = 0.5;
+  noisy.velocity_noise_px_per_s = 3.0;
+  const test::SyntheticWindow n = test::makeSyntheticWindow(noisy);
+  const InitResult loose = initialize(p, n.window, n.calib, kGravity);
+  ASSERT_TRUE(loose.success) << loose.failure;
+  std::printf("IMU scale, 0.5 px: %.4f m (truth %.4f), sigma %.2e m\n", *loose.scale_imu_m,
+              firstPlaneDistance(n), *loose.scale_imu_sigma_m);
+  EXPECT_GT(*loose.scale_imu_sigma_m, 0.0);
+  EXPECT_LT(std::abs(*loose.scale - firstPlaneDistance(n)), 3.0 * *loose.scale_imu_sigma_m + 1e-3);
+  p.max_imu_scale_sigma = 0.5 * *loose.scale_imu_sigma_m / *loose.scale_imu_m;
+  const InitResult tight = initialize(p, n.window, n.calib, kGravity);
+  EXPECT_FALSE(tight.success);
+  EXPECT_NE(tight.failure.find("is uncertain by"), std::string::npos) << tight.failure;
+}
+
+// velocity_fusion: covariance weighs the motion field's velocity (its residuals' covariance)
+// against the IMU-only one (WindowFrame::velocity_sigma_mps): an unknown deviation replaces it,
+// a loose one nearly so, a tight one keeps the IMU's, a comparable one lands between.
+TEST(HomographyInitializer, VelocityFusionWeighsTheImuVelocity) {
+  test::SyntheticOptions o;
+  o.noise_px = 0.5;
+  o.velocity_noise_px_per_s = 3.0;
+  test::SyntheticWindow s = test::makeSyntheticWindow(o);
+  InitParams p = params(InitMethod::kHomography);
+  p.homography_rotation = HomographyRotation::kGyro;
+  const InitResult replaced = initialize(p, s.window, s.calib, kGravity);
+  ASSERT_TRUE(replaced.success) << replaced.failure;
+  p.velocity_fusion = VelocityFusion::kCovariance;
+  const auto fusedWithSigma = [&](double sigma_mps) {
+    for (WindowFrame& f : s.window) f.velocity_sigma_mps = Vec3::Constant(sigma_mps);
+    const InitResult r = initialize(p, s.window, s.calib, kGravity);
+    EXPECT_TRUE(r.success) << r.failure;
+    return r;
+  };
+  const InitResult unknown = fusedWithSigma(0.0);
+  const InitResult loose = fusedWithSigma(1e3);
+  const InitResult tight = fusedWithSigma(1e-6);
+  const InitResult between = fusedWithSigma(0.02);
+  double error_replaced = 0.0;
+  double error_between = 0.0;
+  for (size_t k = 0; k < s.window.size(); ++k) {
+    const Vec3& v_field = replaced.states[k].v_w_b;
+    const Vec3& v_imu = s.window[k].state.v_w_b;
+    EXPECT_EQ(unknown.states[k].v_w_b, v_field);
+    EXPECT_LT((loose.states[k].v_w_b - v_field).norm(), 1e-6);
+    EXPECT_LT((tight.states[k].v_w_b - v_imu).norm(), 1e-6);
+    const double span = (v_field - v_imu).norm();
+    const Vec3& v = between.states[k].v_w_b;
+    EXPECT_GT((v - v_field).norm(), 1e-3 * span) << k;
+    EXPECT_GT((v - v_imu).norm(), 1e-3 * span) << k;
+    EXPECT_LT((v - v_field).norm() + (v - v_imu).norm(), 1.2 * span) << k;
+    error_replaced += (v_field - s.truth[k].v_w_b).squaredNorm();
+    error_between += (v - s.truth[k].v_w_b).squaredNorm();
+  }
+  std::printf("velocity fusion, 0.5 px: RMSE motion field %.4f, fused (IMU sigma 0.02) %.4f m/s\n",
+              std::sqrt(error_replaced / s.window.size()),
+              std::sqrt(error_between / s.window.size()));
+}
+
+// At a constant velocity the scale and the velocities trade off exactly: no scale.
+TEST(ImuScale, ConstantVelocityDoesNotDetermineTheScale) {
+  const Vec3 g_w = kGravity;
+  const Vec3 v_w(0.3, -0.1, 1.0);
+  const double s_true = 1.3;
+  std::vector<WindowFrame> window(6);
+  std::vector<Vec3> p_unit;
+  std::vector<Quat> q_w_b(window.size(), Quat::Identity());
+  const ImuCalibration noise;
+  for (size_t k = 0; k < window.size(); ++k) {
+    const double t = 0.2 * static_cast<double>(k);
+    p_unit.push_back(v_w * t / s_true);
+    if (k == 0) continue;
+    ImuSample sample;
+    sample.a_b_mps2 = -g_w;
+    sample.t_ns = secondsToNs(t - 0.2);
+    auto p = std::make_shared<imu::Preintegration>(sample, imu::ImuBias(), noise);
+    for (int step = 1; step <= 40; ++step) {
+      sample.t_ns = secondsToNs(t - 0.2 + 0.005 * step);
+      p->add(sample);
+    }
+    window[k].imu_from_previous = p;
+  }
+  EXPECT_FALSE(alignScaleWithImu(p_unit, q_w_b, Vec3(0, 0, -0.08), window, {}, g_w));
 }
 
 // Per pair: the homography's inliers, its normal against eq. 4's prior (the IMU-only attitude,
