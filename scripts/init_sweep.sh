@@ -2,14 +2,14 @@
 # The paper's claim where it says it matters (issue 16): the init window of the baseline (pnp),
 # the paper (homography) and paper_refined against the start height estimator.init.start_height_m
 # (0.3, 0.5, 1, 2, 3 m), on the vertical and oblique take-offs over the three scenes, for seeds
-# that chose no default (5 and 6 unless --seeds). Writes OUT/init_sweep.md (scripts/init_table.py).
-#   scripts/init_sweep.sh [--seeds "5 6"] [--update-results | --check-results] [OUT]
+# that chose no default (5-8 unless --seeds). Writes OUT/init_sweep.md (scripts/init_table.py).
+#   scripts/init_sweep.sh [--seeds "5 6 7 8"] [--update-results | --check-results] [OUT]
 #     (default OUT: results-init/)
 # --update-results / --check-results: as compare.sh, for the section `init_sweep.sh` of
 # docs/results.md (with other seeds than the default: `init_sweep.sh --seeds "5 6 7"`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seeds="5 6"
+seeds="5 6 7 8"
 seeds_given=""
 results=""
 while [ $# -gt 0 ]; do
