@@ -22,7 +22,9 @@ double vectorStd(const std::vector<Vec3>& values, const Vec3& mean) {
 double gyroBiasSigmaRadps(const StaticAlignment& alignment, double gyro_random_walk, int64_t t_ns) {
   const double mean_variance = alignment.gyro_std_radps * alignment.gyro_std_radps / 3.0 /
                                static_cast<double>(std::max<size_t>(alignment.num_samples, 1));
-  const double t_s = std::max(0.0, nsToSeconds(t_ns - alignment.state.t_ns));
+  // The random walk from the rest's mean: T / 3 over the rest of duration T, then the time since.
+  const double rest_s = nsToSeconds(alignment.t_end_ns - alignment.state.t_ns);
+  const double t_s = rest_s / 3.0 + std::max(0.0, nsToSeconds(t_ns - alignment.t_end_ns));
   return std::sqrt(mean_variance + gyro_random_walk * gyro_random_walk * t_s);
 }
 
@@ -32,18 +34,23 @@ Vec3 deadReckoningVelocitySigmaMps(const StaticAlignment& alignment, const ImuCa
   const double gyro_mean_var = alignment.gyro_std_radps * alignment.gyro_std_radps / 3.0 / n;
   const double accel_mean_var = alignment.accel_std_mps2 * alignment.accel_std_mps2 / 3.0 / n;
   const double t = std::max(0.0, nsToSeconds(t_ns - alignment.t_end_ns));
+  const double rest_s = nsToSeconds(alignment.t_end_ns - alignment.state.t_ns);
   const double g2 = gravity_mps2 * gravity_mps2;
   const double an2 = noise.accel_noise_density * noise.accel_noise_density;
   const double aw2 = noise.accel_random_walk * noise.accel_random_walk;
   const double gn2 = noise.gyro_noise_density * noise.gyro_noise_density;
   const double gw2 = noise.gyro_random_walk * noise.gyro_random_walk;
+  // A bias random walk leaves the bias at the rest's end off the rest's mean by a variance of
+  // rw^2 T / 3 (T the rest's duration): a constant bias error from then on, like the means'.
+  const double accel_bias_var = accel_mean_var + aw2 * rest_s / 3.0;
+  const double gyro_bias_var = gyro_mean_var + gw2 * rest_s / 3.0;
   // Every axis: white specific force (an^2 t), its bias random walk (aw^2 t^3 / 3) and the
-  // alignment's mean specific force (a constant error, as tilt or vertical bias).
-  const double common = an2 * t + aw2 * t * t * t / 3.0 + accel_mean_var * t * t;
+  // constant specific-force error (as tilt or vertical bias) times t.
+  const double common = an2 * t + aw2 * t * t * t / 3.0 + accel_bias_var * t * t;
   // Horizontal: gravity tilted by the integrated rate error, a constant bias (g b t^2 / 2), the
   // white rate (a tilt random walk, g^2 gn^2 t^3 / 3) and its bias random walk (g^2 gw^2 t^5 /
   // 20).
-  const double tilt = g2 * (gyro_mean_var * std::pow(t, 4) / 4.0 + gn2 * std::pow(t, 3) / 3.0 +
+  const double tilt = g2 * (gyro_bias_var * std::pow(t, 4) / 4.0 + gn2 * std::pow(t, 3) / 3.0 +
                             gw2 * std::pow(t, 5) / 20.0);
   return Vec3(std::sqrt(common + tilt), std::sqrt(common + tilt), std::sqrt(common));
 }

@@ -26,15 +26,16 @@ struct StaticAlignment {
 
 // Standard deviation (per axis) of the alignment's gyroscope bias at t_ns: the mean of its
 // samples (their per-axis spread / sqrt(n), the rotor vibration included) and the bias random
-// walk since the first sample (gyro_random_walk, rad / s^2 / sqrt(Hz)).
+// walk away from that mean (gyro_random_walk, rad / s^2 / sqrt(Hz)): a third of the rest's
+// duration, then the time since its end.
 double gyroBiasSigmaRadps(const StaticAlignment& alignment, double gyro_random_walk, int64_t t_ns);
 
 // Standard deviation of the IMU-only dead reckoning's velocity at t_ns, per world axis (x, y
 // horizontal, z vertical), propagated from the alignment at rest: its mean specific force's
 // error (tilt and vertical bias) times t, its mean rate's error tilting gravity (g sigma t^2 / 2,
-// horizontal), and the noise densities and random walks of `noise` integrated over t, with t
-// from the alignment's last sample (over the rest the means absorb the noise: the velocity error
-// is zero at its end).
+// horizontal), the bias random walks' drift from the rest's means, and the noise densities and
+// random walks of `noise` integrated over t, with t from the alignment's last sample (over the
+// rest the means absorb the noise: the velocity error is zero at its end).
 Vec3 deadReckoningVelocitySigmaMps(const StaticAlignment& alignment, const ImuCalibration& noise,
                                    double gravity_mps2, int64_t t_ns);
 

@@ -237,7 +237,7 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
   } else if (params.scale_source == ScaleSource::kImu || params.imu_scale_fallback) {
     if (!result.scale_imu_m) {
       return failed("scale: " + (stereo_failure.empty() ? "" : stereo_failure + "; ") +
-                    "the IMU alignment does not determine it");
+                    "the IMU alignment gives no positive scale");
     }
     if (*result.scale_imu_sigma_m > params.max_imu_scale_sigma * *result.scale_imu_m) {
       return failed("scale: " + (stereo_failure.empty() ? "" : stereo_failure + "; ") +

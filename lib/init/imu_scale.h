@@ -26,8 +26,9 @@ struct ImuScale {
 // every keyframe's velocity, from
 //   s (p_j - p_i) - dt v_i = g dt^2 / 2 + R_w_bi alpha_ij + (R_w_bj - R_w_bi) t_b_c,
 //   v_j - v_i = g dt + R_w_bi beta_ij,
-// solved by linear least squares. nullopt when they do not determine s (rank deficient: no
-// acceleration) or s is not positive.
+// solved by linear least squares. nullopt when they do not determine s at all (rank deficient:
+// an exactly constant velocity) or s is not positive. With noisy data a window that hardly
+// accelerates is full rank with a large sigma_m: the caller's gate on it is the real test.
 std::optional<ImuScale> alignScaleWithImu(const std::vector<Vec3>& p_c0_ck_unit,
                                           const std::vector<Quat>& q_w_b, const Vec3& t_b_c,
                                           const std::vector<WindowFrame>& window,

@@ -62,6 +62,7 @@ std::optional<Vec3> solveVelocity(const MotionFieldFrame& frame,
   }
   if (covariance) {
     linearize(v_w_b);
+    if (used < min_features) return std::nullopt;
     *covariance = weighted_r2 / static_cast<double>(2 * used - 3) * A.inverse();
   }
   return v_w_b;

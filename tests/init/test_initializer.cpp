@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <random>
 #include <stdexcept>
 
 #include "core/time.h"
@@ -256,15 +257,20 @@ TEST(PnpInitializer, HalfPixelNoiseAndGyroBias) {
   EXPECT_LT((r.bias.gyro_radps - o.gyro_bias_radps).norm(), 0.03);
 }
 
+// Keyframe k's true pose, rate and ground plane z = 0.
+MotionFieldFrame trueMotionFieldFrame(const test::SyntheticWindow& s, size_t k) {
+  const SE3 T_w_b(s.truth[k].q_w_b, s.truth[k].p_w_b);
+  const SE3 T_w_c = T_w_b * s.calib.cam0.T_b_c;
+  return {T_w_b, s.calib.cam0.T_b_c, s.w_b_true[k], T_w_c.rotation().transpose() * Vec3(0, 0, -1),
+          T_w_c.translation().z()};
+}
+
 TEST(MotionField, RecoversTheVelocityDespiteOutliers) {
   // The instantaneous motion field.
   const test::SyntheticWindow s = test::makeSyntheticWindow(kInstantVelocities);
   const size_t k = 5;
   const NavState& truth = s.truth[k];
-  const SE3 T_w_b(truth.q_w_b, truth.p_w_b);
-  const SE3 T_w_c = T_w_b * s.calib.cam0.T_b_c;
-  MotionFieldFrame frame{T_w_b, s.calib.cam0.T_b_c, s.w_b_true[k],
-                         T_w_c.rotation().transpose() * Vec3(0, 0, -1), T_w_c.translation().z()};
+  MotionFieldFrame frame = trueMotionFieldFrame(s, k);
   std::vector<FeatureVelocity> features;
   for (const auto& f : s.window[k].features.features) {
     features.push_back({f.xy, f.velocity_xy_per_s});
@@ -293,6 +299,42 @@ TEST(MotionField, RecoversTheVelocityDespiteOutliers) {
 // at the interval's midpoint (solveVelocityOverInterval) recovers the velocity at its end to
 // second order; the field at the end, even with the interval's mean rate, is off by the half
 // interval's acceleration, rotation and climb (here 0.5 m/s^2, 0.3 rad/s, 1 m/s at ~1.3 m).
+// solveVelocity's covariance against the spread of 500 fits with 3 px/s of noise on the
+// features' velocities (the front end's, lib/frontend figures).
+TEST(MotionField, CovarianceMatchesTheSpread) {
+  const test::SyntheticWindow s = test::makeSyntheticWindow(kInstantVelocities);
+  const size_t k = 5;
+  const NavState& truth = s.truth[k];
+  const MotionFieldFrame frame = trueMotionFieldFrame(s, k);
+  const double sigma = 3.0 / s.calib.cam0.model.fu();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, sigma);
+  constexpr int kRuns = 500;
+  Mat3 spread = Mat3::Zero();
+  Mat3 predicted = Mat3::Zero();
+  for (int run = 0; run < kRuns; ++run) {
+    std::vector<FeatureVelocity> features;
+    for (const auto& f : s.window[k].features.features) {
+      features.push_back({f.xy, f.velocity_xy_per_s + Vec2(noise(rng), noise(rng))});
+    }
+    Mat3 covariance;
+    const auto v = solveVelocity(frame, features, Vec3::Zero(), 5.0 / s.calib.cam0.model.fu(), 10,
+                                 &covariance);
+    ASSERT_TRUE(v);
+    spread += (*v - truth.v_w_b) * (*v - truth.v_w_b).transpose() / kRuns;
+    predicted += covariance / kRuns;
+  }
+  std::printf(
+      "motion-field velocity deviation: spread %.4f %.4f %.4f, predicted %.4f %.4f %.4f m/s\n",
+      std::sqrt(spread(0, 0)), std::sqrt(spread(1, 1)), std::sqrt(spread(2, 2)),
+      std::sqrt(predicted(0, 0)), std::sqrt(predicted(1, 1)), std::sqrt(predicted(2, 2)));
+  // 500 runs estimate a deviation to 3 % (1 sigma); the Huber weights at 5 px/s touch ~10 % of
+  // the features. Bounds: 20 %.
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_NEAR(std::sqrt(spread(axis, axis) / predicted(axis, axis)), 1.0, 0.2) << axis;
+  }
+}
+
 TEST(MotionField, TheIntervalsMidpointMatchesBackwardDifferences) {
   const test::SyntheticWindow s = test::makeSyntheticWindow({});
   const Vec3 g_w(0, 0, -9.81);
