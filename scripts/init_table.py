@@ -6,8 +6,9 @@
 Reads COMPARE_DIR/plan.json and every run's eval/metrics.json; prints, per config, start height
 and take-off type (the dataset name's first word, `vertical` or `oblique`), how many runs
 initialized, the medians over them of the init window's RMSE (x, y, z, roll, pitch, velocity;
-paper IV.A) and how many met every target of issue 16 (x, y, z < 0.05 m, roll and pitch
-< 0.5 deg, velocity < 0.1 m/s; a run that never initialized meets none).
+paper IV.A), how many met every target of issue 16 (x, y, z < 0.05 m, roll and pitch
+< 0.5 deg, velocity < 0.1 m/s; a run that never initialized meets none) and how many of the
+initialized took the IMU alignment's scale (run.json init.scale_source "imu").
 """
 import json
 import os
@@ -31,6 +32,16 @@ def init_window(metrics_file):
     e = window["rmse_euler_deg"]
     return {"x": t["x"], "y": t["y"], "z": t["z"], "roll": e["roll"], "pitch": e["pitch"],
             "velocity": window["rmse_velocity_mps"]["norm"]}
+
+
+def scale_from_imu(run_json):
+    """Whether the run's initializer took the IMU's scale; a run without run.json did not."""
+    if not os.path.exists(run_json):
+        return False
+    with open(run_json) as f:
+        run = json.load(f)
+    init = run.get("init") if isinstance(run, dict) else None
+    return isinstance(init, dict) and init.get("scale_source") == "imu"
 
 
 def meets_targets(w):
@@ -66,12 +77,19 @@ def main(argv):
         if key not in groups:
             groups[key] = []
             order.append(key)
-        groups[key].append(init_window(os.path.join(run_dir, "eval", "metrics.json")))
+        try:
+            window = init_window(os.path.join(run_dir, "eval", "metrics.json"))
+            if window:
+                window["imu_scale"] = scale_from_imu(os.path.join(run_dir, "run.json"))
+        except (OSError, ValueError) as e:
+            sys.stderr.write(f"init_table.py: {run_dir}: {e}\n")
+            return 2
+        groups[key].append(window)
     configs = list(dict.fromkeys(k[0] for k in order))
     print(f"# Init window by {KEY}\n")
     print("| config | start height [m] | take-off | initialized | init RMSE x [m] | y [m] | z [m] "
-          "| roll [deg] | pitch [deg] | velocity [m/s] | all targets met |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "| roll [deg] | pitch [deg] | velocity [m/s] | all targets met | IMU scale |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for config in configs:
         rows = sorted((k for k in order if k[0] == config), key=lambda k: (k[1], k[2] != "vertical"))
         for key in rows:
@@ -79,8 +97,9 @@ def main(argv):
             ok = [w for w in runs if w]
             medians = [f"{statistics.median(w[c] for w in ok):.3f}" if ok else "-" for c in COLUMNS]
             met = sum(1 for w in ok if meets_targets(w))
+            imu = sum(1 for w in ok if w["imu_scale"])
             print(f"| {config} | {key[1]:g} | {key[2]} | {len(ok)}/{len(runs)} | "
-                  + " | ".join(medians) + f" | {met}/{len(runs)} |")
+                  + " | ".join(medians) + f" | {met}/{len(runs)} | {imu}/{len(ok)} |")
     return 0
 
 

@@ -44,7 +44,7 @@ TEST(InitSweepScript, BadArgumentsExitWithTwo) {
 }
 
 // scripts/init_table.py groups a start-height sweep's runs by config, height and take-off type:
-// medians over the initialized runs, the targets met over all of them.
+// medians over the initialized runs, the targets met over all of them, the IMU scales taken.
 TEST(InitTable, MediansAndTargetsPerConfigHeightAndTakeoff) {
   const test::TempDir tmp;
   const auto metrics = [](double x, double pitch, double v) {
@@ -60,6 +60,10 @@ TEST(InitTable, MediansAndTargetsPerConfigHeightAndTakeoff) {
     const std::string dir = tmp / ("runs/" + dataset + "__" + config);
     std::filesystem::create_directories(dir + "/eval");
     if (!metrics_json.empty()) test::writeText(dir + "/eval/metrics.json", metrics_json);
+    test::writeText(dir + "/run.json",
+                    "{\"init\": {\"scale_source\": \"" +
+                        std::string(dataset.find("lawn") != std::string::npos ? "imu" : "plane") +
+                        "\"}}");
     const std::string h = std::to_string(height);
     runs += std::string(runs.empty() ? "" : ", ") + "{\"dataset\": \"" + dataset +
             "\", \"config\": \"" + config + "@estimator.init.start_height_m=" + h +
@@ -75,10 +79,17 @@ TEST(InitTable, MediansAndTargetsPerConfigHeightAndTakeoff) {
       test::runCommand("/usr/bin/python3 scripts/init_table.py " + std::string(tmp.path()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("| paper | 0.5 | vertical | 2/3 | 0.030 | 0.010 | 0.010 | 0.200 | 0.500 "
-                       "| 0.050 | 1/3 |"),
+                       "| 0.050 | 1/3 | 1/2 |"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("| paper | 0.5 | oblique | 1/1 | 0.010 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| 1/1 | 0/1 |"), std::string::npos) << r.out;
+  // A damaged run.json of an initialized run: exit 2 naming the run.
+  test::writeText(tmp / "runs/oblique_helipad_s5__paper/run.json", "{\"init\": ");
+  const test::CliResult damaged =
+      test::runCommand("/usr/bin/python3 scripts/init_table.py " + std::string(tmp.path()));
+  EXPECT_EQ(damaged.exit_code, 2);
+  EXPECT_NE(damaged.err.find("oblique_helipad_s5__paper"), std::string::npos) << damaged.err;
   // Bad input: no plan, a run without the swept key.
   EXPECT_EQ(test::runCommand("/usr/bin/python3 scripts/init_table.py " + tmp / "none").exit_code,
             2);
