@@ -69,9 +69,7 @@ std::optional<double> planeScale(const std::vector<std::optional<StereoDistance>
 // R_cj_ci of the pre-integrated gyro from keyframe i to j = i + 1, corrected to keyframe i's
 // gyro bias (the IMU-only phase's static alignment).
 Mat3 gyroRotation(const WindowFrame& i, const WindowFrame& j, const SE3& T_b_c) {
-  imu::ImuBias bias = j.imu_from_previous->linearizationBias();
-  bias.gyro_radps = i.state.bias_gyro_radps;
-  const Quat q_bi_bj = j.imu_from_previous->corrected(bias).q_i_j;
+  const Quat q_bi_bj = gyroDelta(i, j);
   return (T_b_c.quat().conjugate() * q_bi_bj * T_b_c.quat()).conjugate().toRotationMatrix();
 }
 
@@ -173,7 +171,6 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
     // The attitudes rotate the specific force (~g) into the world, so their error weighs g
     // against the window's acceleration of a few tenths of g: they are the gyro's from keyframe 0
     // (as in the gyro-aided chain), not the decomposition's.
-    const imu::ImuBias bias{window[0].state.bias_gyro_radps, window[0].state.bias_accel_mps2};
     const std::vector<SE3> T_w_c_unit = chain(1.0);
     std::vector<Vec3> p_c0_ck_unit;
     std::vector<Quat> q_w_b{window[0].state.q_w_b};
@@ -181,8 +178,9 @@ InitResult initializeHomography(const InitParams& params, const std::vector<Wind
       p_c0_ck_unit.push_back(T.translation() - T_w_c_unit[0].translation());
     }
     for (size_t k = 1; k < window.size(); ++k) {
-      q_w_b.push_back(q_w_b.back() * window[k].imu_from_previous->corrected(bias).q_i_j);
+      q_w_b.push_back(q_w_b.back() * gyroDelta(window[k - 1], window[k]));
     }
+    const imu::ImuBias bias{window[0].state.bias_gyro_radps, window[0].state.bias_accel_mps2};
     if (const auto imu =
             alignScaleWithImu(p_c0_ck_unit, q_w_b, T_b_c.translation(), window, bias, g_w)) {
       result.scale_imu_m = imu->s_m;

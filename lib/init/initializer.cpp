@@ -31,18 +31,21 @@ Vec3 gyroBiasOfPoses(const InitParams& params, const std::vector<SE3>& T_w_b,
   return solveGyroBias(q_w_b, window, prior);
 }
 
+Quat gyroDelta(const WindowFrame& i, const WindowFrame& j) {
+  imu::ImuBias bias = j.imu_from_previous->linearizationBias();
+  bias.gyro_radps = i.state.bias_gyro_radps;
+  return j.imu_from_previous->corrected(bias).q_i_j;
+}
+
 void setStates(const std::vector<WindowFrame>& window, const std::vector<SE3>& T_w_b,
                const std::vector<Vec3>& v_w_b, const Vec3& bias_gyro, InitResult* result) {
   result->bias.gyro_radps = bias_gyro;
   result->bias_gyro_before_radps = window.front().state.bias_gyro_radps;
   result->pairs.resize(window.size() - 1);
   for (size_t k = 0; k + 1 < window.size(); ++k) {
-    const imu::Preintegration& p = *window[k + 1].imu_from_previous;
-    imu::ImuBias bias = p.linearizationBias();
-    bias.gyro_radps = window[k].state.bias_gyro_radps;
     const Quat q_bk_bk1 = T_w_b[k].quat().conjugate() * T_w_b[k + 1].quat();
     result->pairs[k].rotation_to_gyro_deg =
-        logQuat(p.corrected(bias).q_i_j.conjugate() * q_bk_bk1).norm() * 180.0 / M_PI;
+        logQuat(gyroDelta(window[k], window[k + 1]).conjugate() * q_bk_bk1).norm() * 180.0 / M_PI;
   }
   result->bias.accel_mps2 = window.front().state.bias_accel_mps2;
   result->states.clear();

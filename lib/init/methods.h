@@ -34,6 +34,10 @@ std::vector<SE3> bodyPoses(const std::vector<SE3>& T_w_c, const SE3& T_b_c);
 Vec3 gyroBiasOfPoses(const InitParams& params, const std::vector<SE3>& T_w_b,
                      const std::vector<WindowFrame>& window);
 
+// The gyro's body rotation q_bi_bj from keyframe i to the next one j (j.imu_from_previous),
+// corrected to keyframe i's gyro bias (the IMU-only phase's).
+Quat gyroDelta(const WindowFrame& i, const WindowFrame& j);
+
 // Success: one state per frame at T_w_b and v_w_b with the calibrated gyroscope bias; the
 // accelerometer bias stays the state's (the back end estimates it). Also one result->pairs entry
 // per keyframe pair (kept if the method filled them) with its rotation_to_gyro_deg.
