@@ -9,8 +9,8 @@
 # --short is what CI runs: the two take-off scenarios cut to 12 s.
 # --seeds N: the four take-offs with seeds 1..N each (textures, noise, vibration), all four
 #   configs; compare.md's summary then says how often each config beats the baseline.
-# --albedo-cache: draw the datasets with hvio simulate's default albedo cache instead of the
-#   reference renderer (render.albedo_cache_mb=0), which docs/results.md's tables use.
+# --albedo-cache: draw the datasets with the faster albedo cache (render.albedo_cache_mb=256)
+#   instead of hvio simulate's default reference renderer, which docs/results.md's tables use.
 # --update-results: write OUT/compare.md into its section of docs/results.md (the lines between
 #   `<!-- begin: compare.sh ARGS -->` and `<!-- end: ... -->`, ARGS the mode options above);
 #   --check-results: fail if that section differs from OUT/compare.md but for the timing columns
@@ -19,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=full
 seeds=1
-renderer=(--set render.albedo_cache_mb=0)
+renderer=()
 results=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -42,7 +42,7 @@ while [ $# -gt 0 ]; do
       fi
       ;;
     --albedo-cache)
-      renderer=()
+      renderer=(--set render.albedo_cache_mb=256)
       shift
       ;;
     --update-results | --check-results)
@@ -70,8 +70,8 @@ case $mode in
   seeds) default_out=results-seeds ;;
   *) default_out=results ;;
 esac
-# The default renderer's datasets go beside, not over, the reference renderer's.
-[ ${#renderer[@]} -eq 0 ] && default_out+=-cache
+# The albedo cache's datasets go beside, not over, the reference renderer's.
+[ ${#renderer[@]} -gt 0 ] && default_out+=-cache
 out=${1:-$default_out}
 hvio=./build/hvio
 [ -x "$hvio" ] || bash scripts/build.sh
@@ -124,6 +124,6 @@ if [ -n "$results" ]; then
     short) key+=" --short" ;;
     seeds) key+=" --seeds $seeds" ;;
   esac
-  [ ${#renderer[@]} -eq 0 ] && key+=" --albedo-cache"
+  [ ${#renderer[@]} -gt 0 ] && key+=" --albedo-cache"
   /usr/bin/python3 scripts/results_section.py "$results" "$key" "$out/compare.md" docs/results.md
 fi

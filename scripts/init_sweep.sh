@@ -53,7 +53,7 @@ for seed in $seeds; do
     for takeoff in vertical oblique; do
       name=${takeoff}_${scene}_s$seed
       "$hvio" -q simulate --scenario "configs/sim/${takeoff}_takeoff.yaml" --out "$out/datasets/$name" \
-        --set render.albedo_cache_mb=0 --set scene=$scene --seed "$seed" >/dev/null
+        --set scene=$scene --seed "$seed" >/dev/null
       datasets+=(--dataset "$out/datasets/$name")
     done
   done

@@ -11,15 +11,15 @@
 namespace hvio::test {
 
 enum class Renderer {
-  kReference,  // render.albedo_cache_mb=0: the scene's albedo at every sample
-  kDefault,    // what `hvio simulate` draws by default (the albedo cache)
+  kReference,    // `hvio simulate`'s default: the scene's albedo at every sample
+  kAlbedoCache,  // render.albedo_cache_mb=256: the faster cache with its wider filter
 };
 
 // Writes the ASL dataset of the scenario file with the overrides into dir and returns its
-// parameters. The tests that run the estimator on simulated flights use the reference renderer,
-// as docs/results.md's do: their bounds were set on its images. With the default albedo
-// cache (slightly less fine detail) three of their cases cross a bound, each said where it is
-// asserted (lib/sim/README.md, Albedo cache).
+// parameters. The tests that run the estimator on simulated flights use the default reference
+// renderer, as docs/results.md's datasets and `hvio simulate` do: their bounds were set on its
+// images. With the albedo cache (slightly less fine detail) three of their cases cross a bound,
+// each said where it is asserted (lib/sim/README.md, Albedo cache).
 inline sim::SimParams simulateDataset(const std::string& scenario,
                                       std::vector<std::string> overrides, const std::string& dir,
                                       Renderer renderer = Renderer::kReference) {
@@ -28,7 +28,7 @@ inline sim::SimParams simulateDataset(const std::string& scenario,
       throw std::invalid_argument("the renderer is simulateDataset's argument, not " + o);
     }
   }
-  if (renderer == Renderer::kReference) overrides.push_back("render.albedo_cache_mb=0");
+  if (renderer == Renderer::kAlbedoCache) overrides.push_back("render.albedo_cache_mb=256");
   const sim::SimParams params = sim::loadScenario(scenario, overrides);
   sim::simulate(params, dir);
   return params;

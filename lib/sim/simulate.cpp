@@ -215,7 +215,7 @@ std::string simulationRecord(const SimParams& params, double duration_s) {
     out << "lawn: {intersection: "
         << enumName(kIntersectionNames, params.scene_params.lawn_intersection) << "}\n";
   }
-  out << "# reference: the scene's albedo at every sample; albedo_cache: the default cache\n"
+  out << "# reference (the default): the scene's albedo at every sample; albedo_cache: faster\n"
       << "renderer: " << (params.albedo_cache_mb > 0.0 ? "albedo_cache" : "reference") << "\n";
   return out.str();
 }

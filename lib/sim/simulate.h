@@ -48,10 +48,10 @@ struct SimParams {
   VibrationParams vibration;
   StereoRigParams rig;
   CameraRenderParams render;
-  // Memory for the albedo cache (render.albedo_cache_mb, 10^6 bytes). 0 is the reference
-  // renderer: the scene's albedo at every sample, as the datasets of the results are drawn
-  // (scripts/compare.sh sets it), 1.3-2 times slower.
-  double albedo_cache_mb = 256.0;
+  // Memory for the albedo cache (render.albedo_cache_mb, 10^6 bytes). 0, the default, is the
+  // reference renderer: the scene's albedo at every sample, which every reported number and
+  // test is drawn with. The cache (e.g. 256) is 1.3-2 times faster with a wider filter.
+  double albedo_cache_mb = 0.0;
   IlluminationParams illumination;
   ImuParams imu;
   RtkParams rtk;

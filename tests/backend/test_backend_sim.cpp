@@ -20,7 +20,7 @@ constexpr double kClimbM = 1.0;
 // that marginalized the held gauge block reached 0.8 m), scale or gravity errors, or a tilt of
 // 1 degree (0.17 m/s^2 of gravity error, 14 m over 13 s if the IMU took over). The IMU-only
 // dead reckoning from the same (true) seed drifts ~0.7 m over the span; VIO must stay below a
-// quarter of it. On the vertical take-off drawn with the default albedo cache instead of the
+// quarter of it. On the vertical take-off drawn with the albedo cache instead of the
 // reference renderer (tests/sim_dataset.h) the dynamic deviation's largest error is 0.269 m,
 // over the bound, and fixed 1.5 px stays at 0.101 m: the direction of docs/results.md's take-off
 // results, where the dynamic deviation loses to the fixed one.

@@ -104,7 +104,7 @@ TEST_F(PipelineSim, PaperSystemInitializesWithTheHomography) {
   EXPECT_EQ(init["homography_indicator"].size(), init["homography_inliers"].as<size_t>());
   // The scale is the first window camera's distance to the ground (eq. 8 with OpenCV's t / d).
   // The window starts after the body passes the 1 m start height, with the camera 8 cm below
-  // it: 0.8-1.5 m. (With the default albedo cache instead of the reference renderer,
+  // it: 0.8-1.5 m. (With the albedo cache instead of the reference renderer,
   // tests/sim_dataset.h, the homography initializes 9 attempts later, higher: scale 2.42 m.)
   const double scale_m = init["scale"].as<double>();
   EXPECT_GT(scale_m, 0.8);

@@ -89,7 +89,7 @@ void expectSubPixel(test::Renderer renderer) {
   std::printf(
       "asphalt (%s renderer), %d frames: tracking error median %.3f px, 95 %% %.3f px (%zu obs); "
       "stereo error median %.3f px, 95 %% %.3f px (%zu matches)\n",
-      renderer == test::Renderer::kReference ? "reference" : "default", e.frames, track_median,
+      renderer == test::Renderer::kReference ? "reference" : "albedo cache", e.frames, track_median,
       track_95, e.tracking_px.size(), stereo_median, stereo_95, e.stereo_px.size());
   // Tracking error accumulates over a feature's age (each KLT step adds ~0.1 px of a rendered,
   // noisy, motion-blurred texture) and includes the first observation's own error; RANSAC keeps
@@ -106,9 +106,9 @@ TEST(FrontendOnSimulatedAsphalt, SubPixelTrackingAndStereoErrors) {
   expectSubPixel(test::Renderer::kReference);
 }
 
-// The same bounds on what `hvio simulate` draws by default.
+// The same bounds on what the faster albedo cache draws.
 TEST(FrontendOnSimulatedAsphalt, SubPixelWithTheAlbedoCache) {
-  expectSubPixel(test::Renderer::kDefault);
+  expectSubPixel(test::Renderer::kAlbedoCache);
 }
 
 }  // namespace

@@ -310,7 +310,7 @@ void expectImuScaleWithoutStereo(const Measured& m, bool determined) {
 // The lawn is no plane z = 0 (grass up to 0.2 m), so its figure is printed, not bounded.
 void expectMotionFieldAtTruth(const Measured& m) { EXPECT_LT(m.motion_field_at_truth_mps, 0.05); }
 
-// With the default albedo cache instead of the reference renderer (tests/sim_dataset.h), both
+// With the albedo cache instead of the reference renderer (tests/sim_dataset.h), both
 // initializers fail on this window: PnP (for the scale, or the poses) on 14 triangulated points
 // at keyframe 7. The helipad's apron is the paper's case of few features.
 TEST(InitOnSimulation, VerticalTakeoffHelipad) {

@@ -368,8 +368,8 @@ TEST(Simulate, SameSeedWritesIdenticalFilesAndAnotherSeedDoesNot) {
             "# written by hvio simulate (keys: lib/sim/README.md)\n"
             "scene: helipad\nseed: 5\nduration_s: 3.3\ncamera: {width: 80, height: 50}\n"
             "scene_texture: {size: 256}\n"
-            "# reference: the scene's albedo at every sample; albedo_cache: the default cache\n"
-            "renderer: albedo_cache\n");
+            "# reference (the default): the scene's albedo at every sample; albedo_cache: faster\n"
+            "renderer: reference\n");
   EXPECT_TRUE(a == b);
   const std::string last = "mav0/cam0/data/" + std::to_string(1600000003300000000ll) + ".png";
   ASSERT_TRUE(a.count(last) && c.count(last));
@@ -377,11 +377,10 @@ TEST(Simulate, SameSeedWritesIdenticalFilesAndAnotherSeedDoesNot) {
   EXPECT_NE(a.at("mav0/imu0/data.csv"), c.at("mav0/imu0/data.csv"));
 }
 
-// The reference renderer (no albedo cache; the cache's case is the next test).
+// The default reference renderer (the albedo cache's case is the next test).
 TEST(Simulate, ThreadCountDoesNotChangeTheOutput) {
   test::TempDir dir;
-  const std::vector<std::string> reference = {"seed=2", "duration_s=0.2",
-                                              "render.albedo_cache_mb=0"};
+  const std::vector<std::string> reference = {"seed=2", "duration_s=0.2"};
   simulateShort(dir / "one", reference);
   std::vector<std::string> three = reference;
   three.push_back("render.threads=3");
