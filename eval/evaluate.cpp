@@ -131,12 +131,16 @@ Inputs loadDatasetInputs(const EvalOptions& options) {
   }
   Reference& ref = in.reference;
   if (has_rtk) {
+    const RtkCalibration rtk = readRtkSensorYaml(layout.rtk() + "/sensor.yaml");
     ref.rtk = rtkTrack(readRtkCsv(rtk_csv), rtk_csv);
+    // A row is written latency_s after the time its position holds.
+    ref.rtk->latency_s = rtk.latency_s;
+    for (int64_t& t_ns : ref.rtk->t_ns) t_ns -= secondsToNs(rtk.latency_s);
     ref.position_source = rtk_csv;
     ref.t_ns = ref.rtk->t_ns;
     ref.p_E_point = ref.rtk->p_enu_antenna;
     ref.std_E_point = ref.rtk->std_enu_m;
-    ref.p_b_point = readRtkSensorYaml(layout.rtk() + "/sensor.yaml").p_b_antenna;
+    ref.p_b_point = rtk.p_b_antenna;
   }
   if (has_gt) {
     TrajectoryFile file = readTrajectoryFile(gt_csv);
@@ -477,6 +481,7 @@ ReportContext reportContext(const EvalOptions& options, const Inputs& in, const 
   if (in.reference.rtk) {
     context.rtk_rows = in.reference.rtk->rows_total;
     context.rtk_rows_not_fixed = in.reference.rtk->rows_not_fixed;
+    context.rtk_latency_s = in.reference.rtk->latency_s;
     context.origin_lla =
         Vec3(in.reference.rtk->origin_latitude_deg, in.reference.rtk->origin_longitude_deg,
              in.reference.rtk->origin_altitude_m);

@@ -39,6 +39,7 @@ struct RtkTrack {
   double origin_altitude_m = 0.0;
   size_t rows_total = 0;
   size_t rows_not_fixed = 0;  // skipped: float, DGPS, single or no fix
+  double latency_s = 0.0;     // rtk0/sensor.yaml latency_s, taken off every row's time
 };
 
 // Throws InputError(path, ...) when no row is RTK fixed.

@@ -180,6 +180,12 @@ void writeMetricsJson(const std::string& path, const Metrics& m, const ReportCon
   ref["attitude_velocity"] = c.attitude_reference.empty() ? Json() : Json(c.attitude_reference);
   ref["rtk_rows"] = Json(c.rtk_rows);
   ref["rtk_rows_skipped_not_fixed"] = Json(c.rtk_rows_not_fixed);
+  // How much of the RTK log had a fix, and of the run a reference (rows in gaps have none).
+  ref["rtk_fixed_fraction"] = c.rtk_rows && *c.rtk_rows > 0
+                                  ? Json(1.0 - static_cast<double>(*c.rtk_rows_not_fixed) /
+                                                   static_cast<double>(*c.rtk_rows))
+                                  : Json();
+  ref["rtk_latency_s"] = Json(c.rtk_latency_s);
   ref["origin"] = optionalVecJson(c.origin_lla, "latitude_deg", "longitude_deg", "altitude_m");
   ref["lever_arm_b_m"] = vecJson(c.p_b_point, "x", "y", "z");
   ref["format"] = c.reference_format;
@@ -197,6 +203,10 @@ void writeMetricsJson(const std::string& path, const Metrics& m, const ReportCon
   as["associated_rows"] = c.associated_rows;
   as["rows_outside_reference"] = c.rows_outside_reference;
   as["rows_in_reference_gaps"] = c.rows_in_gaps;
+  as["fraction_with_reference"] =
+      c.estimate_rows > 0
+          ? Json(static_cast<double>(c.associated_rows) / static_cast<double>(c.estimate_rows))
+          : Json();
   Json& al = j["alignment"];
   al["fit_window"] = c.fit_window;
   al["fit_t_start"] = c.fit_t_start_s;

@@ -42,6 +42,7 @@ struct ReportContext {
   size_t rows_in_gaps = 0;
   std::optional<size_t> rtk_rows;
   std::optional<size_t> rtk_rows_not_fixed;
+  std::optional<double> rtk_latency_s;
   std::optional<Vec3> origin_lla;  // latitude deg, longitude deg, altitude m
   Vec3 p_b_point = Vec3::Zero();
   std::string reference_format;

@@ -27,6 +27,9 @@ struct ImuCalibration {
 struct RtkCalibration {
   Vec3 p_b_antenna = Vec3::Zero();  // lever arm, translation of rtk0 T_BS
   double rate_hz = 10.0;
+  // rtk0/sensor.yaml latency_s (hvio's key): each row is written this long after the time its
+  // position holds; the evaluator moves the rows back by it.
+  double latency_s = 0.0;
 };
 
 struct Calibration {

@@ -136,6 +136,12 @@ RtkCalibration readRtkSensorYaml(const std::string& path) {
   RtkCalibration calib;
   calib.p_b_antenna = readTbs(root, path).translation();
   calib.rate_hz = optionalPositive(root, "rate_hz", path, calib.rate_hz);
+  if (const YAML::Node node = root["latency_s"]) {
+    calib.latency_s = yamlDouble(node, "latency_s", path);
+    if (!(calib.latency_s >= 0.0 && calib.latency_s <= 10.0)) {
+      throw InputError(path, yamlLine(node), "latency_s", "must be within 0..10 s");
+    }
+  }
   return calib;
 }
 
@@ -171,6 +177,7 @@ void writeRtkSensorYaml(const std::string& path, const RtkCalibration& calib,
   std::ostringstream out = yamlHeader("rtk", comment);
   writeTbs(out, SE3(Quat::Identity(), calib.p_b_antenna));
   out << "rate_hz: " << calib.rate_hz << "\n";
+  if (calib.latency_s > 0.0) out << "latency_s: " << calib.latency_s << "\n";
   writeFile(path, out.str());
 }
 

@@ -4,6 +4,8 @@
 
 #include <GeographicLib/NormalGravity.hpp>
 
+#include "core/time.h"
+
 namespace hvio::sim {
 
 bool applyImuModel(const std::string& model, ImuParams* params) {
@@ -59,24 +61,102 @@ double originGravityMps2(const RtkParams& origin) {
   return std::hypot(gamma_north, gamma_up);
 }
 
+namespace {
+
+Vec3 perAxis(double horizontal_m, double vertical_m) {
+  return Vec3(horizontal_m, horizontal_m, vertical_m);
+}
+
+}  // namespace
+
 RtkSimulator::RtkSimulator(const RtkParams& params, uint64_t seed)
     : params_(params),
+      dt_s_(1.0 / params.rate_hz),
       enu_(params.origin_latitude_deg, params.origin_longitude_deg, params.origin_altitude_m),
-      rng_(seed ^ 0x7e7e0f0full) {}
+      rng_(seed ^ 0x7e7e0f0full),
+      episode_rng_(seed ^ 0x5e15de5ull),
+      correlated_rng_(seed ^ 0xc0441a7edull) {
+  correlated_m_ = correlatedStep(1.0);  // the stationary distribution from the start
+}
 
-RtkSample RtkSimulator::measure(int64_t t_ns, const TrajectoryPoint& truth) {
-  Vec3 p_w_antenna = truth.p_w_b + truth.q_w_b * params_.p_b_antenna_m;
-  const Vec3 sigma(params_.sigma_horizontal_m, params_.sigma_horizontal_m,
-                   params_.sigma_vertical_m);
-  if (params_.noise) {
-    for (int k = 0; k < 3; ++k) p_w_antenna[k] += sigma[k] * normal_(rng_);
+Vec3 RtkSimulator::correlatedStep(double weight) {
+  const Vec3 sigma =
+      perAxis(params_.correlated_sigma_horizontal_m, params_.correlated_sigma_vertical_m);
+  Vec3 step;
+  for (int k = 0; k < 3; ++k) step[k] = weight * sigma[k] * correlated_normal_(correlated_rng_);
+  return step;
+}
+
+bool RtkSimulator::starts(const RtkEpisodeParams& episodes) {
+  return episodes.episodes_per_min > 0.0 &&
+         uniform_(episode_rng_) < episodes.episodes_per_min / 60.0 * dt_s_;
+}
+
+RtkSimulator::Episode RtkSimulator::begin(const RtkEpisodeParams& episodes) {
+  Episode e;
+  e.remaining_s = -episodes.mean_duration_s * std::log1p(-uniform_(episode_rng_));
+  const Vec3 sigma = perAxis(episodes.sigma_horizontal_m, episodes.sigma_vertical_m);
+  for (int k = 0; k < 3; ++k) e.offset_m[k] = sigma[k] * episode_normal_(episode_rng_);
+  return e;
+}
+
+// One RTK period on. An episode covers at least the row it starts on; one without corrections
+// is followed by a float one (the receiver resolves its ambiguities again), then fixed.
+void RtkSimulator::advanceQuality() {
+  if (dropout_.remaining_s > 0.0) {
+    dropout_.remaining_s -= dt_s_;
+  } else if (starts(params_.dropouts)) {
+    dropout_ = begin(params_.dropouts);
   }
+  if (quality_ != Quality::kFixed) {
+    quality_episode_.remaining_s -= dt_s_;
+    if (quality_episode_.remaining_s > 0.0) return;
+    if (quality_ == Quality::kSingle) {
+      quality_ = Quality::kFloat;
+      quality_episode_ = begin(params_.float_episodes);
+    } else {
+      quality_ = Quality::kFixed;
+    }
+    return;
+  }
+  if (starts(params_.single_episodes)) {
+    quality_ = Quality::kSingle;
+    quality_episode_ = begin(params_.single_episodes);
+  } else if (starts(params_.float_episodes)) {
+    quality_ = Quality::kFloat;
+    quality_episode_ = begin(params_.float_episodes);
+  }
+}
+
+std::optional<RtkSample> RtkSimulator::measure(int64_t t_ns, const TrajectoryPoint& truth) {
+  Vec3 p_w_antenna = truth.p_w_b + truth.q_w_b * params_.p_b_antenna_m;
   RtkSample sample;
   sample.t_ns = t_ns;
+  sample.fix = static_cast<int>(RtkFix::kFixed);
+  const Vec3 white = perAxis(params_.sigma_horizontal_m, params_.sigma_vertical_m);
+  sample.std_enu_m = white;
+  if (params_.noise) {
+    for (int k = 0; k < 3; ++k) p_w_antenna[k] += white[k] * normal_(rng_);
+    const double a = std::exp(-dt_s_ / params_.correlated_time_s);
+    correlated_m_ = a * correlated_m_ + correlatedStep(std::sqrt(1.0 - a * a));
+    p_w_antenna += correlated_m_;
+    advanceQuality();
+    Vec3 variance = white.cwiseAbs2() + perAxis(params_.correlated_sigma_horizontal_m,
+                                                params_.correlated_sigma_vertical_m)
+                                            .cwiseAbs2();
+    if (quality_ != Quality::kFixed) {
+      const RtkEpisodeParams& e =
+          quality_ == Quality::kFloat ? params_.float_episodes : params_.single_episodes;
+      p_w_antenna += quality_episode_.offset_m;
+      variance += perAxis(e.sigma_horizontal_m, e.sigma_vertical_m).cwiseAbs2();
+      sample.fix = static_cast<int>(quality_ == Quality::kFloat ? RtkFix::kFloat : RtkFix::kSingle);
+    }
+    sample.std_enu_m = variance.cwiseSqrt();
+    sample.t_ns = t_ns + secondsToNs(params_.latency_s);
+    if (dropout_.remaining_s > 0.0) return std::nullopt;
+  }
   enu_.Reverse(p_w_antenna.x(), p_w_antenna.y(), p_w_antenna.z(), sample.latitude_deg,
                sample.longitude_deg, sample.altitude_m);
-  sample.fix = static_cast<int>(RtkFix::kFixed);
-  sample.std_enu_m = sigma;
   return sample;
 }
 

@@ -1,6 +1,7 @@
 #include "sim/simulate.h"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -149,6 +150,13 @@ void loadImu(const ConfigSection& s, ImuParams* p) {
   s.get("noise", &p->noise);
 }
 
+void loadRtkEpisodes(const ConfigSection& s, RtkEpisodeParams* p) {
+  getNonNegative(s, "episodes_per_min", &p->episodes_per_min);
+  getPositive(s, "mean_duration_s", &p->mean_duration_s);
+  getNonNegative(s, "sigma_horizontal_m", &p->sigma_horizontal_m);
+  getNonNegative(s, "sigma_vertical_m", &p->sigma_vertical_m);
+}
+
 void loadRtk(const ConfigSection& s, RtkParams* p) {
   s.get("enabled", &p->enabled);
   getPositive(s, "rate_hz", &p->rate_hz);
@@ -158,6 +166,14 @@ void loadRtk(const ConfigSection& s, RtkParams* p) {
   getVector(s, "lever_arm_m", &p->p_b_antenna_m);
   getNonNegative(s, "sigma_horizontal_m", &p->sigma_horizontal_m);
   getNonNegative(s, "sigma_vertical_m", &p->sigma_vertical_m);
+  const ConfigSection correlated = s.child("correlated");
+  getNonNegative(correlated, "sigma_horizontal_m", &p->correlated_sigma_horizontal_m);
+  getNonNegative(correlated, "sigma_vertical_m", &p->correlated_sigma_vertical_m);
+  getPositive(correlated, "time_s", &p->correlated_time_s);
+  getRange(s, "latency_s", 0.0, 10.0, &p->latency_s);
+  loadRtkEpisodes(s.child("float"), &p->float_episodes);
+  loadRtkEpisodes(s.child("single"), &p->single_episodes);
+  loadRtkEpisodes(s.child("dropout"), &p->dropouts);
   s.get("noise", &p->noise);
 }
 
@@ -303,6 +319,7 @@ Calibration makeCalibration(const SimParams& params) {
     RtkCalibration rtk;
     rtk.p_b_antenna = params.rtk.p_b_antenna_m;
     rtk.rate_hz = params.rtk.rate_hz;
+    rtk.latency_s = params.rtk.noise ? params.rtk.latency_s : 0.0;
     calib.rtk = rtk;
   }
   return calib;
@@ -364,7 +381,9 @@ void simulate(const SimParams& params, const std::string& out_dir,
     state.bias_accel_mps2 = imu.accelBias();
     writer.addGroundTruth(state);
     writer.addImu(imu.measure(t_ns, truth));
-    if (params.rtk.enabled && k % rtk_every == 0) writer.addRtk(rtk.measure(t_ns, truth));
+    if (params.rtk.enabled && k % rtk_every == 0) {
+      if (const std::optional<RtkSample> row = rtk.measure(t_ns, truth)) writer.addRtk(*row);
+    }
     if (k % frame_every != 0) continue;
 
     // Noise streams differ per sample index and camera (k < 1000003 / 2 for any scenario).

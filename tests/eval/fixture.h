@@ -94,6 +94,8 @@ struct FixtureOptions {
   bool run_json = true;
   double float_from_s = -1.0;  // RTK rows in [float_from_s, float_to_s] get fix 5
   double float_to_s = -1.0;
+  double rtk_latency_s = 0.0;          // RTK rows written this long after their position's time
+  bool latency_in_sensor_yaml = true;  // rtk0/sensor.yaml latency_s says so
 };
 
 // Writes DIR/dataset (ASL) and DIR/run (trajectory.csv, run.json, features.csv).
@@ -110,7 +112,7 @@ inline void writeFixture(const std::string& dir, const FixtureOptions& options =
     for (const NavState& s : truthStates(10.0)) {
       const Vec3 p_a = s.p_w_b + s.q_w_b * kLeverArm;
       RtkSample r;
-      r.t_ns = s.t_ns;
+      r.t_ns = s.t_ns + secondsToNs(options.rtk_latency_s);
       origin.Reverse(p_a.x(), p_a.y(), p_a.z(), r.latitude_deg, r.longitude_deg, r.altitude_m);
       const double t = nsToSeconds(s.t_ns - kT0Ns);
       if (t >= options.float_from_s && t <= options.float_to_s) r.fix = 5;
@@ -119,6 +121,7 @@ inline void writeFixture(const std::string& dir, const FixtureOptions& options =
     writeRtkCsv(mav0 + "/rtk0/data.csv", rtk);
     RtkCalibration calib;
     calib.p_b_antenna = kLeverArm;
+    if (options.latency_in_sensor_yaml) calib.latency_s = options.rtk_latency_s;
     writeRtkSensorYaml(mav0 + "/rtk0/sensor.yaml", calib, "test antenna");
   }
   if (options.groundtruth) {

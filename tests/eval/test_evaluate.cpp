@@ -286,6 +286,8 @@ TEST(Evaluate, NotFixedRtkRowsAreSkippedCountedAndMakeAGap) {
   // Estimate rows at 20 Hz strictly inside (11.9, 13.1) s: 11.95 .. 13.05, 23 rows.
   EXPECT_EQ(j["association"]["rows_in_reference_gaps"].as<int>(), 23);
   EXPECT_EQ(j["association"]["associated_rows"].as<int>(), 581 - 23);
+  EXPECT_NEAR(j["reference"]["rtk_fixed_fraction"].as<double>(), 290.0 / 301.0, 1e-12);
+  EXPECT_NEAR(j["association"]["fraction_with_reference"].as<double>(), 558.0 / 581.0, 1e-12);
   std::ifstream csv(r.errors_csv);
   std::string line;
   while (std::getline(csv, line)) {
@@ -293,6 +295,24 @@ TEST(Evaluate, NotFixedRtkRowsAreSkippedCountedAndMakeAGap) {
     const double t = std::stod(line.substr(0, line.find(','))) + 0.5;
     EXPECT_FALSE(t > 11.9 + 1e-6 && t < 13.1 - 1e-6) << "row inside the gap at " << t;
   }
+}
+
+// RTK rows written 0.15 s after their position's time: with rtk0/sensor.yaml's latency_s the
+// evaluator moves them back and the errors are those without latency; without it the rig's
+// motion over 0.15 s shows up as error.
+TEST(Evaluate, RtkLatencyFromSensorYamlIsTakenOff) {
+  const auto initError = [](const FixtureOptions& f) {
+    const hvio::test::TempDir tmp;
+    const EvalResult r = evaluateRun(datasetOptions(fixtureDir(tmp, f)));
+    EXPECT_EQ(readMetrics(r)["reference"]["rtk_latency_s"].as<double>(),
+              f.latency_in_sensor_yaml ? f.rtk_latency_s : 0.0);
+    return r.metrics.init_window->translation_m->norm;
+  };
+  FixtureOptions f;
+  f.rtk_latency_s = 0.15;
+  EXPECT_LT(initError(f), kInterpTolM);
+  f.latency_in_sensor_yaml = false;
+  EXPECT_GT(initError(f), 20 * kInterpTolM);
 }
 
 TEST(Evaluate, WithoutRunJsonPosYawUsesTheFirstSecondsAndSaysSo) {

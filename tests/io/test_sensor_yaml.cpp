@@ -148,5 +148,27 @@ TEST(SensorYaml, WriteReadRoundTrip) {
   EXPECT_LT((back.T_b_c.matrix() - cam.T_b_c.matrix()).norm(), 1e-10);
 }
 
+// rtk0/sensor.yaml's latency_s is optional (0), written only when set, and checked.
+TEST(SensorYaml, RtkLatencyRoundTripsAndIsChecked) {
+  test::TempDir tmp;
+  RtkCalibration rtk;
+  rtk.p_b_antenna = Vec3(-0.06, 0.0, 0.16);
+  writeRtkSensorYaml(tmp / "rtk.yaml", rtk, "test");
+  EXPECT_EQ(readRtkSensorYaml(tmp / "rtk.yaml").latency_s, 0.0);
+  rtk.latency_s = 0.125;
+  writeRtkSensorYaml(tmp / "rtk.yaml", rtk, "test");
+  const RtkCalibration back = readRtkSensorYaml(tmp / "rtk.yaml");
+  EXPECT_EQ(back.latency_s, 0.125);
+  EXPECT_LT((back.p_b_antenna - rtk.p_b_antenna).norm(), 1e-12);
+  for (const char* bad : {"-0.1", "11", "soon"}) {
+    std::string text = test::readText(tmp / "rtk.yaml");
+    text.replace(text.find("0.125"), 5, bad);
+    test::writeText(tmp / "bad.yaml", text);
+    const InputError e = test::expectInputError([&] { readRtkSensorYaml(tmp / "bad.yaml"); });
+    EXPECT_EQ(e.field(), "latency_s") << bad;
+    EXPECT_NE(e.file().find("bad.yaml"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace hvio
