@@ -31,6 +31,7 @@ estimator:
   init:
     method: homography
     start_height_m: 1.0
+    window_fill: keyframes
     min_features: 30
     min_pnp_points: 10
     homography_ransac_px: 1.0
@@ -81,3 +82,13 @@ estimator:
     lost_frames: 0               # lost frames before a reset; 0: never for that alone (README)
     reinit_method: pnp           # initializer after a reset: pnp|homography|same (init.method);
                                  # pnp: the homography needs translation, a hover has none (README)
+  # Zero-velocity detection (ZUPT): still when the IMU's spread over window_s is within
+  # imu.static_max_* and the tracks' median image speed below max_flow_px_per_s; then the IMU-only state holds its position at zero
+  # velocity and the back end adds a zero-velocity factor (lib/estimator/README.md, Static start).
+  zero_velocity:
+    enabled: false
+    window_s: 0.25
+    max_flow_px_per_s: 5.0
+    min_tracks: 10
+    sigma_mps: 0.01
+    position_sigma_m: 0.001

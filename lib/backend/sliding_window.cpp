@@ -9,6 +9,7 @@
 
 #include "backend/pixel_deviation.h"
 #include "backend/reprojection_factors.h"
+#include "backend/zero_velocity_factor.h"
 #include "core/lie.h"
 #include "core/statistics.h"
 #include "imu/imu_factor.h"
@@ -98,6 +99,7 @@ void SlidingWindow::initialize(std::vector<init::WindowFrame> keyframes) {
     }
     auto f = makeFrame(w.t_ns, w.features, w.state);
     f->keyframe = true;  // the initializer's window holds keyframes only
+    f->still = w.still;
     if (k > 0) f->imu_from_previous = std::move(w.imu_from_previous);
     frames_.push_back(std::move(f));
     registerTracks(*frames_.back());
@@ -383,6 +385,19 @@ std::vector<SlidingWindow::VisualResidual> SlidingWindow::visualResiduals(int64_
   return out;
 }
 
+std::unique_ptr<ceres::CostFunction> SlidingWindow::zeroVelocityFactor(const Frame& frame) {
+  if (!frame.still) return nullptr;
+  return std::unique_ptr<ceres::CostFunction>(
+      ZeroVelocityResidual::create(frame.still->velocity_sigma_mps));
+}
+
+std::unique_ptr<ceres::CostFunction> SlidingWindow::positionHoldFactor(size_t k) const {
+  const Frame& f = *frames_[k];
+  if (!f.still || !frames_[k - 1]->still || !(f.still->position_sigma_m > 0.0)) return nullptr;
+  return std::unique_ptr<ceres::CostFunction>(
+      PositionHoldResidual::create(f.still->position_sigma_m));
+}
+
 void SlidingWindow::optimize() {
   SolveStats stats;
   stats.frames = static_cast<int>(frames_.size());
@@ -399,8 +414,16 @@ void SlidingWindow::optimize() {
     Frame& f = *frames_[k];
     problem.AddParameterBlock(f.pose, imu::kPoseSize, &pose_manifold_);
     problem.AddParameterBlock(f.speed_bias, imu::kSpeedBiasSize);
+    if (auto factor = zeroVelocityFactor(f)) {
+      problem.AddResidualBlock(factor.get(), nullptr, f.speed_bias);
+      owned.push_back(std::move(factor));
+    }
     if (k == 0) continue;
     Frame& prev = *frames_[k - 1];
+    if (auto factor = positionHoldFactor(k)) {
+      problem.AddResidualBlock(factor.get(), nullptr, prev.pose, f.pose);
+      owned.push_back(std::move(factor));
+    }
     owned.push_back(std::make_unique<imu::ImuFactor>(f.imu_from_previous.get(), g_w_));
     problem.AddResidualBlock(owned.back().get(), nullptr, prev.pose, prev.speed_bias, f.pose,
                              f.speed_bias);
@@ -524,6 +547,12 @@ void SlidingWindow::marginalizeOldest() {
   Frame& second = *frames_[1];
   builder.addResidual(std::make_unique<imu::ImuFactor>(second.imu_from_previous.get(), g_w_),
                       nullptr, {oldest.pose, oldest.speed_bias, second.pose, second.speed_bias});
+  if (auto factor = zeroVelocityFactor(oldest)) {
+    builder.addResidual(std::move(factor), nullptr, {oldest.speed_bias});
+  }
+  if (auto factor = positionHoldFactor(1)) {
+    builder.addResidual(std::move(factor), nullptr, {oldest.pose, second.pose});
+  }
   if (prior_) {
     auto factor = std::make_unique<MarginalizationFactor>(prior_);
     std::vector<double*> blocks = factor->parameterBlocks();
@@ -561,7 +590,7 @@ void SlidingWindow::dropSecondNewest(const imu::ImuBuffer& imu) {
 }
 
 NavState SlidingWindow::addFrame(int64_t t_ns, const frontend::FrameFeatures& features,
-                                 const imu::ImuBuffer& imu) {
+                                 const imu::ImuBuffer& imu, std::optional<init::Stillness> still) {
   if (frames_.empty()) throw std::logic_error("the sliding window is not initialized");
   const Frame& last = *frames_.back();
   if (t_ns <= last.t_ns) throw std::invalid_argument("frame time not after the window's newest");
@@ -569,6 +598,7 @@ NavState SlidingWindow::addFrame(int64_t t_ns, const frontend::FrameFeatures& fe
       imu.integrate(last.t_ns, t_ns, biasOf(last.speed_bias), calibration_.imu));
   auto frame = makeFrame(t_ns, features, imu::predictState(stateOf(last), *pre, g_w_));
   frame->imu_from_previous = std::move(pre);
+  frame->still = still;
   dropRejected(*frame);
   frames_.push_back(std::move(frame));
   registerTracks(*frames_.back());

@@ -78,10 +78,12 @@ class SlidingWindow {
   // predicts the state, optimizes, then slides: if the previous newest frame was not a keyframe
   // it is dropped and its IMU merged (VINS-Fusion MARGIN_SECOND_NEW), otherwise the oldest frame
   // is marginalized once the window holds more than window_size frames (MARGIN_OLD). Returns the
-  // optimized state of the added frame. Throws std::logic_error before initialize() and
-  // std::invalid_argument on a time not after the newest frame.
+  // optimized state of the added frame. still: the frame is still (its zero-velocity and
+  // position-hold factors, init::Stillness, take part while it is in the window). Throws
+  // std::logic_error before initialize() and std::invalid_argument on a time not after the
+  // newest frame.
   NavState addFrame(int64_t t_ns, const frontend::FrameFeatures& features,
-                    const imu::ImuBuffer& imu);
+                    const imu::ImuBuffer& imu, std::optional<init::Stillness> still = std::nullopt);
 
   int64_t oldestTimeNs() const;
   const SolveStats& lastSolve() const { return last_solve_; }
@@ -107,6 +109,7 @@ class SlidingWindow {
     double speed_bias[imu::kSpeedBiasSize] = {};
     std::shared_ptr<imu::Preintegration> imu_from_previous;
     std::map<int64_t, Observation> observations;  // by feature id
+    std::optional<init::Stillness> still;
   };
   struct Track {
     Frame* anchor = nullptr;
@@ -153,6 +156,11 @@ class SlidingWindow {
   // The prior on the oldest frame's biases at their initialized values (gauge_factor.h), with
   // the gauge until the first marginalization.
   ceres::CostFunction* biasPriorFactor() const;
+  // The zero-velocity factor of a still frame (on its speed-bias block); null otherwise.
+  static std::unique_ptr<ceres::CostFunction> zeroVelocityFactor(const Frame& frame);
+  // The position hold of frames_[k] at frames_[k - 1] (on their poses) when both are still;
+  // null otherwise.
+  std::unique_ptr<ceres::CostFunction> positionHoldFactor(size_t k) const;
   void optimize();
   void repropagate();
   void marginalizeOldest();

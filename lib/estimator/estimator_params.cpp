@@ -11,6 +11,7 @@ EstimatorParams loadEstimatorParams(const Config& config) {
   p.pixel_deviation = backend::loadPixelDeviationParams(estimator.child("pixel_deviation"));
   p.backend = backend::loadBackendParams(estimator.child("backend"));
   p.failure = loadFailureParams(estimator.child("failure"));
+  p.zero_velocity = loadZeroVelocityParams(estimator.child("zero_velocity"));
   return p;
 }
 

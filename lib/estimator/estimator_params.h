@@ -5,6 +5,7 @@
 #include "backend/backend_params.h"
 #include "backend/pixel_deviation_params.h"
 #include "estimator/failure_detection.h"
+#include "estimator/zero_velocity.h"
 #include "frontend/frontend_params.h"
 #include "imu/imu_params.h"
 #include "init/init_params.h"
@@ -19,10 +20,11 @@ struct EstimatorParams {
   backend::PixelDeviationParams pixel_deviation;
   backend::BackendParams backend;
   FailureParams failure;
+  ZeroVelocityParams zero_velocity;
 };
 
-// Reads estimator.{frontend,imu,init,pixel_deviation,backend,failure}.*; throws InputError on a bad
-// value. Unknown keys are reported by the caller's Config::checkAllKeysUsed().
+// Reads estimator.{frontend,imu,init,pixel_deviation,backend,failure,zero_velocity}.*; throws
+// InputError on a bad value. Unknown keys are reported by the caller's Config::checkAllKeysUsed().
 EstimatorParams loadEstimatorParams(const Config& config);
 
 }  // namespace hvio::estimator

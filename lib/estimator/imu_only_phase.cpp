@@ -53,6 +53,10 @@ void ImuOnlyPhase::requestState(int64_t t_ns) {
   }
 }
 
+void ImuOnlyPhase::holdStill(const Vec3& p_w_b) {
+  if (propagator_) propagator_->holdStill(p_w_b);
+}
+
 size_t ImuOnlyPhase::finish() {
   if (!propagator_ && !aligner_.samples().empty()) {
     spdlog::warn("static alignment on {} IMU samples only (less than {:.2f} s of data)",

@@ -26,6 +26,10 @@ class ImuOnlyPhase {
   // answered that way.
   size_t finish();
 
+  // The rig was found still at the last answered state: dead reckoning goes on from position
+  // p_w_b at zero velocity (the IMU is at most a sample past that state).
+  void holdStill(const Vec3& p_w_b);
+
   // States answered since the last call, in request order.
   std::vector<NavState> takeStates();
   const std::optional<imu::StaticAlignment>& alignment() const { return alignment_; }

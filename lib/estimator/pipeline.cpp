@@ -19,6 +19,10 @@ imu::ImuBias biasOf(const NavState& state) {
   return {state.bias_gyro_radps, state.bias_accel_mps2};
 }
 
+const char* windowFillName(init::WindowFill fill) {
+  return fill == init::WindowFill::kEveryFrame ? "every_frame" : "keyframes";
+}
+
 // estimator.init with the method of a re-initialization (failure.reinit_method).
 init::InitParams reinitParams(const EstimatorParams& params) {
   init::InitParams p = params.init;
@@ -34,8 +38,11 @@ Pipeline::Pipeline(const EstimatorParams& params, const Calibration& calibration
       calibration_(calibration),
       g_w_(0, 0, -params.imu.gravity_mps2),
       imu_only_(params.imu),
+      zero_velocity_(params.zero_velocity, params.imu),
       failure_detector_(params.failure) {
   record_.init.method = init::initMethodName(params.init.method);
+  record_.init.start_height_m = params.init.start_height_m;
+  record_.init.window_fill = windowFillName(params.init.window_fill);
 }
 
 void Pipeline::process(const Measurement& measurement) {
@@ -78,6 +85,7 @@ void Pipeline::onImu(const ImuSample& sample) {
     ++record_.counts.imu_samples;
     imu_buffer_.add(sample);
     imu_only_.addImu(sample);
+    zero_velocity_.addImu(sample);
   }
   processReadyFrames();
 }
@@ -122,11 +130,21 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
     record_.trajectory.push_back(held);
     return;
   }
+  const bool still = zero_velocity_.still(frame.features);
+  if (still) {
+    ++record_.counts.still_frames;
+    record_.frame_stats[frame.stats_row].still = true;
+  }
+  std::optional<init::Stillness> stillness;
+  if (still) {
+    stillness =
+        init::Stillness{params_.zero_velocity.sigma_mps, params_.zero_velocity.position_sigma_m};
+  }
   if (stage_ == Stage::kVio) {
     NavState state;
     {
       ScopedStageTimer timer(&record_.timing_ms, "backend");
-      state = backend_->addFrame(t_ns, frame.features, imu_buffer_);
+      state = backend_->addFrame(t_ns, frame.features, imu_buffer_, stillness);
     }
     const std::vector<FailureReason> reasons =
         params_.failure.enabled
@@ -140,12 +158,25 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
     }
     recoverFromFailure(t_ns, reasons);
   }
-  record_.trajectory.push_back(recovering_ ? deadReckon(t_ns) : imu_only_state);
+  NavState state = recovering_ ? deadReckon(t_ns) : imu_only_state;
+  if (still && !record_.trajectory.empty()) {
+    // Still: the position is held and the velocity is zero; the IMU-only phase goes on from here
+    // (a later reset's dead reckoning starts from this row anyway).
+    state.p_w_b = record_.trajectory.back().p_w_b;
+    state.v_w_b.setZero();
+    if (!recovering_) imu_only_.holdStill(state.p_w_b);
+  }
+  record_.trajectory.push_back(state);
   if (stage_ == Stage::kImuOnly && climbedToStart(imu_only_state, frame.features)) {
     stage_ = Stage::kInitializing;
     startPhase("initializing", t_ns);
-    spdlog::info("climbed {:.2f} m: initializing on the next {} keyframes",
-                 params_.init.start_height_m, params_.backend.window_size);
+    spdlog::info(
+        "{}: initializing on the next {} {}",
+        params_.init.start_height_m > 0.0
+            ? fmt::format("climbed {:.2f} m", params_.init.start_height_m)
+            : std::string("start"),
+        params_.backend.window_size,
+        params_.init.window_fill == init::WindowFill::kEveryFrame ? "frames" : "keyframes");
   }
   if (stage_ == Stage::kInitializing) {
     // The first window frame of the first initialization has the features by climbedToStart();
@@ -156,13 +187,14 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
     // fills its window with every frame). The first initialization starts in the climb, where
     // keyframes come every few frames.
     constexpr int kReinitMaxSkippedFrames = 3;
+    const init::InitParams& init = recovering_ ? reinit_params_ : params_.init;
     const bool add =
         init_window_.empty()
-            ? static_cast<int>(frame.features.features.size()) >= params_.init.min_features
-            : frame.features.stats.keyframe ||
+            ? static_cast<int>(frame.features.features.size()) >= init.min_features
+            : frame.features.stats.keyframe || init.window_fill == init::WindowFill::kEveryFrame ||
                   (recovering_ && frames_since_window_frame_ >= kReinitMaxSkippedFrames);
     if (add) {
-      addToInitWindow(frame.features, record_.trajectory.back());
+      addToInitWindow(frame.features, record_.trajectory.back(), stillness);
       frames_since_window_frame_ = 0;
     } else {
       ++frames_since_window_frame_;
@@ -175,15 +207,17 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
 bool Pipeline::climbedToStart(const NavState& state,
                               const frontend::FrameFeatures& features) const {
   const double height_m = state.p_w_b.z() - imu_only_.alignment()->state.p_w_b.z();
-  return height_m >= params_.init.start_height_m &&
+  return (params_.init.start_height_m <= 0.0 || height_m >= params_.init.start_height_m) &&
          static_cast<int>(features.features.size()) >= params_.init.min_features;
 }
 
-void Pipeline::addToInitWindow(const frontend::FrameFeatures& features, const NavState& state) {
+void Pipeline::addToInitWindow(const frontend::FrameFeatures& features, const NavState& state,
+                               const std::optional<init::Stillness>& still) {
   init::WindowFrame frame;
   frame.t_ns = features.t_ns;
   frame.features = features;
   frame.state = state;
+  frame.still = still;
   // The alignment's bias is known to its spread only at the first initialization from a start
   // at rest; after a reset the state's bias is the back end's last, of unknown deviation.
   const imu::StaticAlignment& alignment = *imu_only_.alignment();
@@ -221,6 +255,7 @@ void Pipeline::recoverFromFailure(int64_t t_ns, const std::vector<FailureReason>
     names += (names.empty() ? "" : ", ") + reset.reasons.back();
   }
   reset.reinit.method = init::initMethodName(reinit_params_.method);
+  reset.reinit.window_fill = windowFillName(reinit_params_.window_fill);
   spdlog::warn(
       "VIO failure at {:.2f} s ({}): back end reset, dead reckoning from {:.2f} s, "
       "re-initializing",

@@ -26,6 +26,7 @@
 #include "estimator/frontend_thread.h"
 #include "estimator/imu_only_phase.h"
 #include "estimator/run_record.h"
+#include "estimator/zero_velocity.h"
 #include "frontend/feature_tracker.h"
 #include "imu/imu_buffer.h"
 #include "init/init_params.h"
@@ -67,7 +68,8 @@ class Pipeline {
   // The last trajectory row propagated to t_ns with the IMU (after a failure).
   NavState deadReckon(int64_t t_ns) const;
   bool climbedToStart(const NavState& state, const frontend::FrameFeatures& features) const;
-  void addToInitWindow(const frontend::FrameFeatures& features, const NavState& state);
+  void addToInitWindow(const frontend::FrameFeatures& features, const NavState& state,
+                       const std::optional<init::Stillness>& still);
   void tryInitialize();
   // Replaces the trajectory rows of the window (and of the frames between its keyframes) by the
   // initialized states.
@@ -81,6 +83,7 @@ class Pipeline {
   Vec3 g_w_;
   std::unique_ptr<frontend::FeatureTracker> tracker_;  // made on the first untracked frame
   ImuOnlyPhase imu_only_;
+  ZeroVelocityDetector zero_velocity_;
   imu::ImuBuffer imu_buffer_;
   std::deque<PendingFrame> pending_;
   std::optional<int64_t> previous_frame_t_ns_;

@@ -62,6 +62,8 @@ Json vecToJson(const Vec3& v) {
 Json initJson(const InitRecord& init) {
   Json out = Json::object();
   out["method"] = init.method;
+  out["start_height_m"] = init.start_height_m;
+  out["window_fill"] = init.window_fill;
   out["success"] = init.success;
   out["attempts"] = init.attempts;
   out["last_failure"] = init.last_failure.empty() ? Json() : Json(init.last_failure);
@@ -152,7 +154,7 @@ void writeFeaturesCsv(const std::string& path, const std::vector<FrameStatsRow>&
     out << "#timestamp [ns],tracks,new,stereo_matches,coverage,parallax_px,keyframe,"
            "rejected_flow,rejected_ransac,rejected_stereo,sigma_px,sigma_stereo_px,"
            "sigma_stereo_p90_px,sigma_temporal_px,sigma_temporal_p90_px,whitened_median,"
-           "whitened_p90,outliers_removed,features_removed\n";
+           "whitened_p90,outliers_removed,features_removed,still\n";
     out << std::setprecision(6);
     for (const FrameStatsRow& r : rows) {
       const frontend::FrameStats& s = r.stats;
@@ -169,7 +171,7 @@ void writeFeaturesCsv(const std::string& path, const std::vector<FrameStatsRow>&
       } else {
         out << ",,,,,,,,";
       }
-      out << '\n';
+      out << ',' << (r.still ? 1 : 0) << '\n';
     }
   });
 }
@@ -203,6 +205,7 @@ void writeRunJson(const std::string& path, const RunRecord& record, const RunInf
   counts["stereo_frames"] = record.counts.stereo_frames;
   counts["rtk_samples"] = record.counts.rtk_samples;
   counts["keyframes"] = record.counts.keyframes;
+  counts["still_frames"] = record.counts.still_frames;
   counts["features_detected"] = record.counts.features_detected;
   counts["trajectory_rows"] = record.trajectory.size();
   counts["frames_without_later_imu"] = record.counts.frames_without_later_imu;

@@ -28,11 +28,16 @@ struct FrameStatsRow {
   // The back end's solve of this frame (its pixel deviations, paper eq. 17/20 or the fixed
   // value, and whitened residuals); none before the back end runs.
   std::optional<backend::SolveStats> solve;
+  bool still = false;  // the zero-velocity detector found the rig still (estimator.zero_velocity)
 };
 
 // run.json "init": the visual-inertial initialization (paper III.B-E).
 struct InitRecord {
   std::string method;  // "homography" | "pnp"
+  // The start rule: the height climbed before initializing (0: at once; a re-initialization
+  // starts at once) and which frames filled the window ("keyframes" | "every_frame").
+  double start_height_m = 0.0;
+  std::string window_fill;
   bool success = false;
   int attempts = 0;
   std::string last_failure;  // reason of the last failed attempt
@@ -70,6 +75,7 @@ struct RunCounts {
   size_t stereo_frames = 0;
   size_t rtk_samples = 0;
   size_t keyframes = 0;
+  size_t still_frames = 0;              // frames the zero-velocity detector found still
   size_t features_detected = 0;         // distinct feature ids
   size_t frames_without_later_imu = 0;  // states held at the last IMU sample
 };

@@ -17,6 +17,13 @@ class ImuPropagator {
   // Advances the state to sample.t_ns (later than the last sample).
   void propagate(const ImuSample& sample);
 
+  // The rig stands still: position p_w_b and zero velocity from the last sample on (attitude
+  // and biases as they are).
+  void holdStill(const Vec3& p_w_b) {
+    state_.p_w_b = p_w_b;
+    state_.v_w_b.setZero();
+  }
+
   const NavState& state() const { return state_; }
   const ImuSample& lastSample() const { return last_; }
 

@@ -11,6 +11,10 @@ InitParams loadInitParams(const ConfigSection& section) {
   section.getEnum<InitMethod>(
       "method", {{"homography", InitMethod::kHomography}, {"pnp", InitMethod::kPnp}}, &p.method);
   section.get("start_height_m", &p.start_height_m, atLeast(0.0));
+  section.getEnum<WindowFill>(
+      "window_fill",
+      {{"keyframes", WindowFill::kKeyframes}, {"every_frame", WindowFill::kEveryFrame}},
+      &p.window_fill);
   // Four correspondences determine a homography and a PnP pose; fewer cannot be checked.
   section.get("min_features", &p.min_features, atLeast(4));
   section.get("min_pnp_points", &p.min_pnp_points, atLeast(4));

@@ -35,11 +35,20 @@ enum class VelocityFusion {
   kCovariance,  // it is fused with the IMU-only velocity by their covariances (hvio's)
 };
 
+// Which frames fill the initializer's window.
+enum class WindowFill {
+  kKeyframes,   // the front end's keyframes (parallax): the homography needs their baseline
+  kEveryFrame,  // every frame until it is full, as VINS-Fusion: stereo PnP needs no parallax,
+                // so a rig standing still initializes on its first window_size frames
+};
+
 struct InitParams {
   InitMethod method = InitMethod::kHomography;
   // Initialization starts when the body is this high above its start (paper III.C: "a pre-set
-  // height, normally less than 3 m"); before that the estimator is IMU-only.
+  // height, normally less than 3 m"); before that the estimator is IMU-only. 0: at once, from
+  // the start at rest.
   double start_height_m = 1.0;
+  WindowFill window_fill = WindowFill::kKeyframes;
   // Fewer features common to two keyframes: the homography initialization fails and the
   // estimator stays IMU-only (paper III.C, last paragraph).
   int min_features = 30;

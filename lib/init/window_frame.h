@@ -5,12 +5,21 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "core/measurements.h"
 #include "frontend/frame_features.h"
 #include "imu/preintegration.h"
 
 namespace hvio::init {
+
+// The estimator found the rig still at a frame (estimator.zero_velocity): the back end holds its
+// velocity at zero to velocity_sigma_mps and, when the window frame before it is still too, its
+// position at that frame's to position_sigma_m per axis (0: not).
+struct Stillness {
+  double velocity_sigma_mps = 0.01;
+  double position_sigma_m = 0.0;
+};
 
 struct WindowFrame {
   int64_t t_ns = 0;
@@ -25,6 +34,8 @@ struct WindowFrame {
   // Standard deviation of state.v_w_b per world axis, known at the same times: the dead
   // reckoning's from the static alignment (imu::deadReckoningVelocitySigmaMps); 0 otherwise.
   Vec3 velocity_sigma_mps = Vec3::Zero();
+  // Still at t_ns (Stillness); none otherwise.
+  std::optional<Stillness> still;
   // Pre-integrated IMU over the interval the front end measures the feature velocities on, from
   // the previous stereo frame to t_ns (at the state's biases); null when the IMU does not cover
   // it. The image velocity is a backward difference over that interval, so the motion field

@@ -11,3 +11,6 @@ hvio_add_test(test_pipeline_sim SOURCES test_pipeline_sim.cpp
 hvio_add_test(test_failure_detection SOURCES test_failure_detection.cpp DEPENDS hvio::estimator)
 hvio_add_test(test_pipeline_recovery SOURCES test_pipeline_recovery.cpp
   DEPENDS hvio::estimator hvio::eval hvio::sim E2E SHARED_SUITES PipelineRecovery)
+hvio_add_test(test_zero_velocity SOURCES test_zero_velocity.cpp DEPENDS hvio::estimator)
+hvio_add_test(test_static_start SOURCES test_static_start.cpp
+  DEPENDS hvio::estimator hvio::eval hvio::sim E2E SHARED_SUITES StaticStart)
