@@ -31,6 +31,7 @@ TEST(EstimatorConfigs, AllLoadWithKnownKeys) {
         Case{"paper.yaml", InitMethod::kHomography, PixelDeviationMode::kDynamic},
         Case{"paper_refined.yaml", InitMethod::kHomography, PixelDeviationMode::kPredicted},
         Case{"baseline.yaml", InitMethod::kPnp, PixelDeviationMode::kFixed},
+        Case{"baseline_static_start.yaml", InitMethod::kPnp, PixelDeviationMode::kFixed},
         Case{"homography_fixed.yaml", InitMethod::kHomography, PixelDeviationMode::kFixed},
         Case{"pnp_dynamic.yaml", InitMethod::kPnp, PixelDeviationMode::kDynamic},
         Case{"pnp_predicted.yaml", InitMethod::kPnp, PixelDeviationMode::kPredicted}}) {
@@ -64,6 +65,21 @@ TEST(EstimatorConfigs, PaperRefinedIsThePaperWithTheCorrections) {
   EXPECT_FALSE(baseline.frontend.stereo_equalize_gain);
 }
 
+// The static starts: the baseline's variant and EuRoC's start at once on every frame and hold
+// still frames; the simulated rig's configs keep the height rule and no detector.
+TEST(EstimatorConfigs, StaticStartConfigs) {
+  for (const char* file : {"baseline_static_start.yaml", "euroc.yaml"}) {
+    const EstimatorParams p = load(file);
+    EXPECT_EQ(p.init.start_height_m, 0.0) << file;
+    EXPECT_EQ(p.init.window_fill, init::WindowFill::kEveryFrame) << file;
+    EXPECT_TRUE(p.zero_velocity.enabled) << file;
+  }
+  const EstimatorParams baseline = load("baseline.yaml");
+  EXPECT_EQ(baseline.init.start_height_m, 1.0);
+  EXPECT_EQ(baseline.init.window_fill, init::WindowFill::kKeyframes);
+  EXPECT_FALSE(baseline.zero_velocity.enabled);
+}
+
 TEST(EstimatorConfigs, TheDefaultConfigListsTheDefaults) {
   EXPECT_EQ(load("sim_downward.yaml").frontend.max_features,
             frontend::FrontendParams().max_features);
@@ -73,6 +89,13 @@ TEST(EstimatorConfigs, TheDefaultConfigListsTheDefaults) {
   EXPECT_EQ(d.frontend.min_distance_px, s.frontend.min_distance_px);
   EXPECT_EQ(d.imu.static_duration_s, s.imu.static_duration_s);
   EXPECT_EQ(d.init.start_height_m, s.init.start_height_m);
+  EXPECT_EQ(d.init.window_fill, s.init.window_fill);
+  EXPECT_EQ(d.zero_velocity.enabled, s.zero_velocity.enabled);
+  EXPECT_EQ(d.zero_velocity.window_s, s.zero_velocity.window_s);
+  EXPECT_EQ(d.zero_velocity.max_flow_px_per_s, s.zero_velocity.max_flow_px_per_s);
+  EXPECT_EQ(d.zero_velocity.min_tracks, s.zero_velocity.min_tracks);
+  EXPECT_EQ(d.zero_velocity.sigma_mps, s.zero_velocity.sigma_mps);
+  EXPECT_EQ(d.zero_velocity.position_sigma_m, s.zero_velocity.position_sigma_m);
 }
 
 TEST(EstimatorConfigs, OverridesAndBadValues) {
@@ -84,7 +107,8 @@ TEST(EstimatorConfigs, OverridesAndBadValues) {
   for (const char* bad :
        {"estimator.pixel_deviation.fixed_px=0", "estimator.pixel_deviation.mode=sometimes",
         "estimator.init.method=vins", "estimator.init.min_features=-1",
-        "estimator.imu.static_duration_s=0", "estimator.frontend.max_features=0"}) {
+        "estimator.imu.static_duration_s=0", "estimator.frontend.max_features=0",
+        "estimator.init.window_fill=sometimes", "estimator.zero_velocity.window_s=0"}) {
     EXPECT_FALSE(test::expectInputError([&] { load("paper.yaml", {bad}); }).field().empty()) << bad;
   }
   const InputError unknown =
