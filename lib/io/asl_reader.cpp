@@ -42,10 +42,13 @@ std::unique_ptr<DataSource> openAslDataset(const std::string& dir) {
 }
 
 AslLayout::AslLayout(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw InputError(dir, 0, "", "dataset folder does not exist");
-  if (fs::is_directory(fs::path(dir) / "mav0")) {
+  std::error_code error;  // a name the file system refuses is no folder
+  if (!fs::is_directory(dir, error)) {
+    throw InputError(dir, 0, "", error ? error.message() : "dataset folder does not exist");
+  }
+  if (fs::is_directory(fs::path(dir) / "mav0", error)) {
     mav0 = (fs::path(dir) / "mav0").string();
-  } else if (fs::is_directory(fs::path(dir) / "cam0")) {
+  } else if (fs::is_directory(fs::path(dir) / "cam0", error)) {
     mav0 = dir;
   } else {
     throw InputError(dir, 0, "", "not an ASL dataset: no mav0/ (or cam0/) folder");
@@ -74,7 +77,10 @@ void AslDataset::readImageLists() {
       ++skipped_.unmatched_left;
       continue;
     }
-    if (!fs::is_regular_file(e.path) || !fs::is_regular_file(match->second)) {
+    // The error_code form: a name the file system refuses (too long, say) is a missing image.
+    std::error_code left_error, right_error;
+    if (!fs::is_regular_file(e.path, left_error) ||
+        !fs::is_regular_file(match->second, right_error)) {
       spdlog::warn("{}: skipping frame {}: image file missing", layout_.mav0, e.t_ns);
       ++skipped_.missing_image;
       continue;

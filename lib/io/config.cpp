@@ -66,8 +66,12 @@ YAML::Node loadLayered(const std::string& path, int depth,
   if (const YAML::Node base = node["base"]) {
     const std::string base_name = yamlString(base, "base", path);
     const fs::path base_path = fs::path(path).parent_path() / base_name;
-    if (!fs::exists(base_path)) {
-      throw InputError(path, yamlLine(base), "base", "file '" + base_path.string() + "' not found");
+    // The error_code form: a name the file system refuses (too long, say) is bad input too.
+    std::error_code error;
+    if (!fs::is_regular_file(base_path, error)) {
+      throw InputError(path, yamlLine(base), "base",
+                       "file '" + base_path.string() + "' " +
+                           (error ? error.message() : std::string("not found")));
     }
     base_tree = loadLayered(base_path.string(), depth + 1, origin);
     node.remove("base");

@@ -105,6 +105,19 @@ TEST_F(AslDatasetTest, MissingImageIsSkippedAndCounted) {
   EXPECT_EQ(drain(dataset).frames, 5);
 }
 
+// A file name the file system refuses (over NAME_MAX) is a missing image, not an error of the
+// file system (found by tests/fuzz: fuzz_asl_csv).
+TEST_F(AslDatasetTest, ImageNameTooLongIsAMissingImage) {
+  std::string csv = test::readText(data.file("cam0/data.csv"));
+  const std::string name = std::to_string(test::SmallDataset::kT0Ns) + ".png";
+  csv.replace(csv.find(name), name.size(), std::string(5000, 'x') + ".png");
+  test::writeText(data.file("cam0/data.csv"), csv);
+  AslDataset dataset(data.root);
+  EXPECT_EQ(dataset.skipped().missing_image, 1u);
+  EXPECT_EQ(drain(dataset).frames, 5);
+  EXPECT_THROW(AslDataset(std::string(5000, 'd')), InputError);
+}
+
 TEST_F(AslDatasetTest, UnreadableImageIsSkippedAndCounted) {
   test::writeText(data.file("cam0/data/" + std::to_string(test::SmallDataset::kT0Ns) + ".png"),
                   "not a png");

@@ -161,6 +161,13 @@ TEST(Config, BadOverridesAndFiles) {
   EXPECT_THROW(Config::fromFile(tmp / "c.yaml"), InputError);
   test::writeText(tmp / "loop.yaml", "base: loop.yaml\n");
   EXPECT_THROW(Config::fromFile(tmp / "loop.yaml"), InputError);
+  // A base the file system refuses to look up (found by tests/fuzz: fuzz_config), or a folder.
+  test::writeText(tmp / "long.yaml", "a: 1\nbase: " + std::string(5000, 'b') + ".yaml\n");
+  const InputError too_long = test::expectInputError([&] { Config::fromFile(tmp / "long.yaml"); });
+  EXPECT_EQ(too_long.field(), "base");
+  EXPECT_EQ(too_long.line(), 2);
+  test::writeText(tmp / "dir.yaml", "base: .\n");
+  EXPECT_EQ(test::expectInputError([&] { Config::fromFile(tmp / "dir.yaml"); }).field(), "base");
   const Config cfg = Config::fromString("a: 3\n", "inline");
   EXPECT_THROW(cfg.section("a"), InputError);  // a value, not a section
 }
