@@ -108,6 +108,44 @@ TEST(InitTable, MediansAndTargetsPerConfigHeightAndTakeoff) {
             2);
 }
 
+// scripts/reference_change.py pairs two compares' runs by dataset and config and gives, per config
+// and group (take-offs, long flight), the medians under each reference and of the ATE change.
+TEST(ReferenceChange, MediansPerConfigAndGroupOverThePairedRuns) {
+  const test::TempDir tmp;
+  const std::string header =
+      "dataset,config,status,ate_rmse_m,init_rmse_x_m,init_rmse_y_m,init_rmse_z_m\n";
+  test::writeText(tmp / "a.csv", header +
+                                     "vt_s1,base,ok,0.10,0.03,0.0,0.04\n"
+                                     "vt_s2,base,ok,0.20,0.03,0.0,0.04\n"
+                                     "long_flight,base,ok,1.00,0.03,0.0,0.04\n"
+                                     "vt_s3,base,failed,,,,\n");
+  test::writeText(tmp / "b.csv", header +
+                                     "vt_s1,base,ok,0.12,0.06,0.0,0.08\n"
+                                     "vt_s2,base,ok,0.18,0.06,0.0,0.08\n"
+                                     "long_flight,base,ok,0.90,0.03,0.0,0.04\n"
+                                     "vt_s3,base,ok,0.30,0.03,0.0,0.04\n");
+  const std::string script = "/usr/bin/python3 scripts/reference_change.py ";
+  const test::CliResult r = test::runCommand(script + tmp / "a.csv" + " " + tmp / "b.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Changes +20 % and -10 %: median +5 %; init RMSE norms 0.05 and 0.10.
+  EXPECT_NE(r.out.find("| take-offs | base | 2 | 0.150 | 0.150 | +5.0 % | 0.050 | 0.100 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| long flight | base | 1 | 1.000 | 0.900 | -10.0 % |"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("Left out: 1 failed runs in A, 0 in B, 1 unpaired."), std::string::npos)
+      << r.out;
+  // Bad input: a missing file, a file that is no compare.csv, bad usage.
+  const test::CliResult missing = test::runCommand(script + tmp / "none.csv " + tmp / "b.csv");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("none.csv"), std::string::npos) << missing.err;
+  test::writeText(tmp / "c.csv", "dataset,config\nx,y\n");
+  const test::CliResult other = test::runCommand(script + tmp / "c.csv " + tmp / "b.csv");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("no column status"), std::string::npos) << other.err;
+  EXPECT_EQ(test::runCommand(script + tmp / "a.csv").exit_code, 2);
+}
+
 // scripts/results_section.py writes a compare.md into its section of a results file and checks
 // that section against a compare.md: a changed number fails, a changed real-time factor does not.
 TEST(ResultsSection, UpdateWritesTheTableAndCheckFailsOnAnyNumberButTheTiming) {
