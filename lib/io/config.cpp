@@ -29,11 +29,16 @@ std::string joinKey(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
 
-// Records `source` as the origin of every leaf below node.
+// Records `source` as the origin of every leaf below node; InputError for a key that is not a
+// name (YAML allows a list or a map as a key: `? [a, b]`), which no config has.
 void recordOrigins(const YAML::Node& node, const std::string& prefix, const std::string& source,
                    std::map<std::string, KeyOrigin>* origin) {
   if (node.IsMap()) {
     for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) {
+        throw InputError(source, yamlLine(kv.first), prefix,
+                         "a key must be a name, not a list or a map");
+      }
       recordOrigins(kv.second, joinKey(prefix, kv.first.as<std::string>()), source, origin);
     }
   } else {

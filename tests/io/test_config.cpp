@@ -166,6 +166,13 @@ TEST(Config, BadOverridesAndFiles) {
   const InputError too_long = test::expectInputError([&] { Config::fromFile(tmp / "long.yaml"); });
   EXPECT_EQ(too_long.field(), "base");
   EXPECT_EQ(too_long.line(), 2);
+  // A list as a key (found by tests/fuzz: fuzz_config), at the top and below it.
+  for (const char* text : {"? [a, b]\n: 1\n", "a:\n  ? {b: 1}\n  : 2\n"}) {
+    test::writeText(tmp / "key.yaml", text);
+    const InputError key = test::expectInputError([&] { Config::fromFile(tmp / "key.yaml"); });
+    EXPECT_NE(std::string(key.what()).find("a key must be a name"), std::string::npos) << text;
+    EXPECT_EQ(key.file(), tmp / "key.yaml");
+  }
   test::writeText(tmp / "dir.yaml", "base: .\n");
   EXPECT_EQ(test::expectInputError([&] { Config::fromFile(tmp / "dir.yaml"); }).field(), "base");
   const Config cfg = Config::fromString("a: 3\n", "inline");
