@@ -10,13 +10,15 @@ packages=(
 )
 
 # --scale-out: also what scripts/test_scale_out.sh needs (a one-node Slurm cluster, GNU parallel);
-# --reports: what scripts/test_reports.sh needs (headless Chromium, pdflatex with booktabs).
+# --reports: what scripts/test_reports.sh needs (headless Chromium, pdflatex with booktabs);
+# --fuzz: what scripts/fuzz.sh needs (clang with libFuzzer and the sanitizers' runtime).
 case "${1:-}" in
   "") ;;
   --scale-out) packages+=(slurm-wlm munge parallel) ;;
   --reports) packages+=(chromium texlive-latex-recommended) ;;
+  --fuzz) packages+=(clang libclang-rt-14-dev) ;;
   *)
-    echo "install_deps.sh: unknown argument '$1' (usage: install_deps.sh [--scale-out|--reports])" >&2
+    echo "install_deps.sh: unknown argument '$1' (usage: install_deps.sh [--scale-out|--reports|--fuzz])" >&2
     exit 2
     ;;
 esac

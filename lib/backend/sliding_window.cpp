@@ -346,7 +346,10 @@ std::pair<double, double> SlidingWindow::sigmas(int64_t id, const Track& track,
 
 std::vector<SlidingWindow::VisualResidual> SlidingWindow::visualResiduals(int64_t id, Track& track,
                                                                           const Frame* skip) const {
-  const auto [sigma1, sigma2] = sigmas(id, track, skip);
+  // Named variables, not a structured binding: the lambda below captures them (C++17 clang).
+  const std::pair<double, double> sigma = sigmas(id, track, skip);
+  const double sigma1 = sigma.first;
+  const double sigma2 = sigma.second;
   Frame& a = *track.anchor;
   const Observation& oa = a.observations.at(id);
   double* rho = &track.inverse_depth;

@@ -37,6 +37,21 @@ TEST(CompareScript, BadArgumentsExitWithTwo) {
                                      "--albedo-cache x", "--update-results --check-results"});
 }
 
+// Checked before anything is installed or built.
+TEST(FuzzScript, BadArgumentsExitWithTwo) {
+  for (const char* seconds : {"x", "0", "-5", "1.5"}) {
+    const test::CliResult r =
+        test::runCommand("bash scripts/fuzz.sh " + std::string(seconds) + " fuzz_tum");
+    EXPECT_EQ(r.exit_code, 2) << seconds;
+    EXPECT_NE(r.err.find("fuzz.sh: SECONDS must be a positive whole number"), std::string::npos)
+        << r.err;
+  }
+  const test::CliResult target = test::runCommand("bash scripts/fuzz.sh 30 fuzz_tum fuzz_bogus");
+  EXPECT_EQ(target.exit_code, 2);
+  EXPECT_NE(target.err.find("fuzz.sh: unknown target 'fuzz_bogus'"), std::string::npos)
+      << target.err;
+}
+
 TEST(InitSweepScript, BadArgumentsExitWithTwo) {
   expectScriptRejects("init_sweep.sh", {"--bogus", "--seeds", "--seeds x", "--seeds '5 x'",
                                         "--update-results --check-results",
