@@ -155,7 +155,8 @@ Inputs loadDatasetInputs(const EvalOptions& options) {
     attachGroundTruth(&ref, std::move(gt), gt_csv, maxGapNs(options.params));
   }
 
-  if (!fs::is_directory(options.run_dir)) {
+  std::error_code error;  // a name the file system refuses is no folder either
+  if (!fs::is_directory(options.run_dir, error)) {
     throw InputError(options.run_dir, 0, "--run", "run folder does not exist");
   }
   const fs::path run(options.run_dir);

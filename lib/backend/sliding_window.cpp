@@ -396,7 +396,10 @@ std::unique_ptr<ceres::CostFunction> SlidingWindow::zeroVelocityFactor(const Fra
 
 std::unique_ptr<ceres::CostFunction> SlidingWindow::positionHoldFactor(size_t k) const {
   const Frame& f = *frames_[k];
-  if (!f.still || !frames_[k - 1]->still || !(f.still->position_sigma_m > 0.0)) return nullptr;
+  if (!f.still || !f.still->since_previous || !frames_[k - 1]->still ||
+      !(f.still->position_sigma_m > 0.0)) {
+    return nullptr;
+  }
   return std::unique_ptr<ceres::CostFunction>(
       PositionHoldResidual::create(f.still->position_sigma_m));
 }
@@ -589,6 +592,12 @@ void SlidingWindow::dropSecondNewest(const imu::ImuBuffer& imu) {
   // raw samples is the same.
   newest.imu_from_previous = std::make_shared<imu::Preintegration>(
       imu.integrate(before.t_ns, newest.t_ns, biasOf(before.speed_bias), calibration_.imu));
+  // The newest is held to `before` only if the dropped frame between them was still too.
+  const Frame& dropped = *frames_[n - 2];
+  if (newest.still) {
+    newest.still->since_previous =
+        newest.still->since_previous && dropped.still && dropped.still->since_previous;
+  }
   removeFrame(n - 2);
 }
 

@@ -26,8 +26,10 @@ class ImuOnlyPhase {
   // answered that way.
   size_t finish();
 
-  // The rig was found still at the last answered state: dead reckoning goes on from position
-  // p_w_b at zero velocity (the IMU is at most a sample past that state).
+  // The rig was found still at an answered state: dead reckoning goes on from position p_w_b at
+  // zero velocity from the latest IMU sample, which is a sample past that state, or up to
+  // imu.static_duration_s past it for the frames answered together after the static alignment
+  // (whose states, answered before, keep their dead reckoning; the pipeline holds their rows).
   void holdStill(const Vec3& p_w_b);
 
   // States answered since the last call, in request order.

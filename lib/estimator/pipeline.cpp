@@ -194,10 +194,14 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
             : frame.features.stats.keyframe || init.window_fill == init::WindowFill::kEveryFrame ||
                   (recovering_ && frames_since_window_frame_ >= kReinitMaxSkippedFrames);
     if (add) {
-      addToInitWindow(frame.features, record_.trajectory.back(), stillness);
+      std::optional<init::Stillness> window_stillness = stillness;
+      if (window_stillness) window_stillness->since_previous = still_since_window_frame_;
+      addToInitWindow(frame.features, record_.trajectory.back(), window_stillness);
       frames_since_window_frame_ = 0;
+      still_since_window_frame_ = true;
     } else {
       ++frames_since_window_frame_;
+      still_since_window_frame_ = still_since_window_frame_ && still;
     }
     if (static_cast<int>(init_window_.size()) == params_.backend.window_size) tryInitialize();
   }

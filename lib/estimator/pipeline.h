@@ -94,7 +94,8 @@ class Pipeline {
   // After a failure until the re-initialization: states by deadReckon(), not the IMU-only phase
   // (whose dead reckoning from the start has drifted).
   bool recovering_ = false;
-  int frames_since_window_frame_ = 0;  // frames not added since the init window's newest
+  int frames_since_window_frame_ = 0;     // frames not added since the init window's newest
+  bool still_since_window_frame_ = true;  // ... and whether all of them were still
   int64_t max_feature_id_ = -1;
   RunRecord record_;
 };

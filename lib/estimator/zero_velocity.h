@@ -25,7 +25,7 @@ struct ZeroVelocityParams {
   bool enabled = false;
   double window_s = 0.25;
   // 0.25 px per frame at 20 Hz (1.3 cm/s at 1 m above the ground): KLT on a still but noisy
-  // image moves a track by up to 0.1 px per frame, which 2 px/s would take for motion.
+  // image moves a track by up to 0.1 px per frame (2 px/s), which must not count as motion.
   double max_flow_px_per_s = 5.0;
   // Tracks the image test needs; with fewer the images cannot say the rig is still.
   int min_tracks = 10;

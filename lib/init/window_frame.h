@@ -14,11 +14,13 @@
 namespace hvio::init {
 
 // The estimator found the rig still at a frame (estimator.zero_velocity): the back end holds its
-// velocity at zero to velocity_sigma_mps and, when the window frame before it is still too, its
-// position at that frame's to position_sigma_m per axis (0: not).
+// velocity at zero to velocity_sigma_mps and, when the window frame before it is still too and
+// so was every frame between them (since_previous), its position at that frame's to
+// position_sigma_m per axis (0: not).
 struct Stillness {
   double velocity_sigma_mps = 0.01;
   double position_sigma_m = 0.0;
+  bool since_previous = true;
 };
 
 struct WindowFrame {

@@ -74,9 +74,11 @@ YAML::Node loadLayered(const std::string& path, int depth,
     // The error_code form: a name the file system refuses (too long, say) is bad input too.
     std::error_code error;
     if (!fs::is_regular_file(base_path, error)) {
-      throw InputError(path, yamlLine(base), "base",
-                       "file '" + base_path.string() + "' " +
-                           (error ? error.message() : std::string("not found")));
+      const bool exists = !error && fs::exists(base_path, error);
+      throw InputError(
+          path, yamlLine(base), "base",
+          "file '" + base_path.string() + "' " +
+              (error ? error.message() : std::string(exists ? "is not a file" : "not found")));
     }
     base_tree = loadLayered(base_path.string(), depth + 1, origin);
     node.remove("base");

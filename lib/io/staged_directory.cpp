@@ -35,7 +35,10 @@ void StagedDirectory::checkReplaceable(const std::string& dir, const std::string
                                        const std::string& field) {
   if (dir.empty()) throw InputError(field, 0, field, "empty path");
   const fs::path path(dir);
-  if (!fs::exists(path)) {
+  std::error_code error;  // a name the file system refuses (too long, say) is bad input
+  const bool exists = fs::exists(path, error);
+  if (error) throw InputError(dir, 0, field, error.message());
+  if (!exists) {
     const fs::path parent = fs::absolute(path).lexically_normal().parent_path();
     if (!fs::is_directory(parent)) {
       throw InputError(dir, 0, field, "parent folder '" + parent.string() + "' does not exist");

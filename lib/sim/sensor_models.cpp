@@ -88,8 +88,9 @@ Vec3 RtkSimulator::correlatedStep(double weight) {
 }
 
 bool RtkSimulator::starts(const RtkEpisodeParams& episodes) {
+  // A Poisson process: the chance of a start within one period, at any rate.
   return episodes.episodes_per_min > 0.0 &&
-         uniform_(episode_rng_) < episodes.episodes_per_min / 60.0 * dt_s_;
+         uniform_(episode_rng_) < -std::expm1(-episodes.episodes_per_min / 60.0 * dt_s_);
 }
 
 RtkSimulator::Episode RtkSimulator::begin(const RtkEpisodeParams& episodes) {

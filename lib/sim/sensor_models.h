@@ -51,8 +51,10 @@ class ImuSimulator {
 };
 
 // Episodes of one kind (a fix quality other than RTK fixed, or no output at all): they start
-// at a constant rate (a Poisson process in time spent RTK fixed) and last an exponentially
-// distributed time. sigma: the per-axis position offset each episode draws at its start.
+// at a constant rate (a Poisson process in the time spent outside such an episode: fixed for the
+// quality episodes, writing rows for dropouts) and last an exponentially distributed time, over
+// whole rows (ceil(duration / period): the mean is half a period longer). sigma: the per-axis
+// position offset each quality episode draws at its start.
 struct RtkEpisodeParams {
   double episodes_per_min = 0.0;
   double mean_duration_s = 1.0;

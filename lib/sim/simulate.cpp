@@ -150,9 +150,11 @@ void loadImu(const ConfigSection& s, ImuParams* p) {
   s.get("noise", &p->noise);
 }
 
-void loadRtkEpisodes(const ConfigSection& s, RtkEpisodeParams* p) {
+// offsets: the episodes move the position (float, single); a dropout has no sigma keys.
+void loadRtkEpisodes(const ConfigSection& s, bool offsets, RtkEpisodeParams* p) {
   getNonNegative(s, "episodes_per_min", &p->episodes_per_min);
   getPositive(s, "mean_duration_s", &p->mean_duration_s);
+  if (!offsets) return;
   getNonNegative(s, "sigma_horizontal_m", &p->sigma_horizontal_m);
   getNonNegative(s, "sigma_vertical_m", &p->sigma_vertical_m);
 }
@@ -171,9 +173,9 @@ void loadRtk(const ConfigSection& s, RtkParams* p) {
   getNonNegative(correlated, "sigma_vertical_m", &p->correlated_sigma_vertical_m);
   getPositive(correlated, "time_s", &p->correlated_time_s);
   getRange(s, "latency_s", 0.0, 10.0, &p->latency_s);
-  loadRtkEpisodes(s.child("float"), &p->float_episodes);
-  loadRtkEpisodes(s.child("single"), &p->single_episodes);
-  loadRtkEpisodes(s.child("dropout"), &p->dropouts);
+  loadRtkEpisodes(s.child("float"), true, &p->float_episodes);
+  loadRtkEpisodes(s.child("single"), true, &p->single_episodes);
+  loadRtkEpisodes(s.child("dropout"), false, &p->dropouts);
   s.get("noise", &p->noise);
 }
 

@@ -96,6 +96,35 @@ TEST(SlidingWindow, RestsOnImuAloneAndSlides) {
   EXPECT_EQ(vio.oldestTimeNs(), kT0 + 31 * kFrameNs);
 }
 
+// Still frames are held to the window frame before them only if every frame between was still:
+// a rig that moves 0.1 m between two still spells, the moving frames dropped as non-keyframes,
+// keeps the IMU's 0.1 m instead of being pinned back to the first spell (1 mm hold).
+TEST(SlidingWindow, PositionHoldNeedsEveryFrameBetweenStill) {
+  const BackendParams params;
+  const int64_t t_move = kT0 + params.window_size * kFrameNs;  // 0.4 m/s^2, then -0.4, 0.5 s each
+  imu::ImuBuffer imu;
+  for (int64_t t = kT0; t <= t_move + 2'000'000'000; t += kImuNs) {
+    const double ax = t < t_move                   ? 0.0
+                      : t < t_move + 500'000'000   ? 0.4
+                      : t < t_move + 1'000'000'000 ? -0.4
+                                                   : 0.0;
+    imu.add({t, Vec3::Zero(), Vec3(ax, 0, kG)});
+  }
+  const init::Stillness still{0.01, 0.001, true};
+  std::vector<init::WindowFrame> window = restingWindow(params.window_size, imu);
+  for (init::WindowFrame& w : window) w.still = still;
+  SlidingWindow vio(params, PixelDeviationParams(), calibration(), Vec3(0, 0, -kG));
+  vio.initialize(window);
+  NavState s;
+  int64_t t_ns = window.back().t_ns;
+  for (int k = 0; k < 20; ++k) s = vio.addFrame(t_ns += kFrameNs, frontend::FrameFeatures(), imu);
+  for (int k = 0; k < 10; ++k) {
+    s = vio.addFrame(t_ns += kFrameNs, frontend::FrameFeatures(), imu, still);
+  }
+  EXPECT_NEAR(s.p_w_b.x(), 0.1, 0.005);
+  EXPECT_LT(s.v_w_b.norm(), 0.005);
+}
+
 constexpr double kF = 400.0;  // calibration()'s focal length, px
 
 // The observation of the point p_c (left camera of a resting rig at the origin, as every frame

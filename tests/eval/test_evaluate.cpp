@@ -643,6 +643,8 @@ TEST(EvaluateBadInput, MissingFilesAndFolders) {
   EvalOptions o = datasetOptions(dir);
   o.run_dir = dir + "/no_such_run";
   expectInputError(o, "no_such_run", "--run");
+  o.run_dir = dir + "/" + std::string(5000, 'r');  // a name the file system refuses
+  expectInputError(o, "rrrr", "--run");
   fs::remove(dir + "/run/trajectory.csv");
   expectInputError(datasetOptions(dir), "run", "trajectory.csv");
   o = datasetOptions(dir);

@@ -43,6 +43,10 @@ TEST(StagedDirectory, NeverReplacesSomethingElse) {
   // Another kind of hvio output is not replaceable either.
   writeOutput(tmp / "run", "x");
   EXPECT_THROW(StagedDirectory(tmp / "run", "dataset", "--out"), InputError);
+  // A name the file system refuses (over NAME_MAX) is bad input, not a file-system error.
+  const InputError too_long = test::expectInputError(
+      [&] { StagedDirectory::checkReplaceable(tmp / std::string(5000, 'o'), "run", "--out"); });
+  EXPECT_EQ(too_long.field(), "--out");
 }
 
 TEST(StagedDirectory, LeavesSimilarlyNamedFoldersAlone) {

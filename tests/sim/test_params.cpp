@@ -92,6 +92,11 @@ TEST(SimParams, InvalidValuesNameTheirKey) {
            {"camera.height=8", "camera.height"},
            {"camera.rate_hz=16", "camera.rate_hz"},  // 62.5 ms is not a multiple of 5 ms
            {"rtk.sigma_horizontal_m=-0.1", "rtk.sigma_horizontal_m"},
+           {"rtk.latency_s=-0.1", "rtk.latency_s"},
+           {"rtk.correlated.time_s=0", "rtk.correlated.time_s"},
+           {"rtk.float.episodes_per_min=-1", "rtk.float.episodes_per_min"},
+           {"rtk.single.mean_duration_s=0", "rtk.single.mean_duration_s"},
+           {"rtk.dropout.sigma_vertical_m=1", "rtk.dropout.sigma_vertical_m"},  // it has none
            {"render.vignetting=1.5", "render.vignetting"},
            {"render.brightness=0", "render.brightness"},
            {"illumination.cloud_cover=2", "illumination.cloud_cover"},
