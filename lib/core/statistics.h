@@ -2,11 +2,26 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <utility>
 #include <vector>
 
+#include "core/types.h"
+
 namespace hvio {
+
+// Root mean square deviation of the vectors from their mean, sqrt(mean |v - mean|^2) (the norm of
+// the per-axis standard deviations); 0 for none.
+inline double rmsDeviation(const std::vector<Vec3>& values) {
+  if (values.empty()) return 0.0;
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& v : values) mean += v;
+  mean /= static_cast<double>(values.size());
+  double sum = 0.0;
+  for (const Vec3& v : values) sum += (v - mean).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(values.size()));
+}
 
 // The q-quantile of v (q clamped to [0, 1]) as its element of rank floor(q n) once sorted (the
 // last for q = 1; for n <= 10 the 0.9-quantile is the largest); 0 for an empty v.

@@ -131,12 +131,10 @@ void Pipeline::processFrame(PendingFrame frame, const NavState& imu_only_state) 
     return;
   }
   const bool still = zero_velocity_.still(frame.features);
+  std::optional<init::Stillness> stillness;
   if (still) {
     ++record_.counts.still_frames;
     record_.frame_stats[frame.stats_row].still = true;
-  }
-  std::optional<init::Stillness> stillness;
-  if (still) {
     stillness =
         init::Stillness{params_.zero_velocity.sigma_mps, params_.zero_velocity.position_sigma_m};
   }

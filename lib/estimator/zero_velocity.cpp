@@ -1,27 +1,12 @@
 #include "estimator/zero_velocity.h"
 
-#include <algorithm>
-#include <cmath>
+#include <utility>
 #include <vector>
 
+#include "core/statistics.h"
 #include "core/time.h"
 
 namespace hvio::estimator {
-
-namespace {
-
-// sqrt(mean |x - mean|^2) over the three axes, as the static alignment measures its rest.
-template <typename Get>
-double spread(const std::vector<const ImuSample*>& samples, Get get) {
-  Vec3 mean = Vec3::Zero();
-  for (const ImuSample* s : samples) mean += get(*s);
-  mean /= static_cast<double>(samples.size());
-  double sq = 0.0;
-  for (const ImuSample* s : samples) sq += (get(*s) - mean).squaredNorm();
-  return std::sqrt(sq / static_cast<double>(samples.size()));
-}
-
-}  // namespace
 
 ZeroVelocityParams loadZeroVelocityParams(const ConfigSection& section) {
   ZeroVelocityParams p;
@@ -53,13 +38,15 @@ bool ZeroVelocityDetector::imuStill(int64_t t_ns) const {
   if (samples_.empty() || samples_.front().t_ns > from_ns || samples_.back().t_ns < t_ns) {
     return false;
   }
-  std::vector<const ImuSample*> window;
+  // The spreads the static alignment measures its rest by.
+  std::vector<Vec3> gyro, accel;
   for (const ImuSample& s : samples_) {
-    if (s.t_ns >= from_ns && s.t_ns <= t_ns) window.push_back(&s);
+    if (s.t_ns < from_ns || s.t_ns > t_ns) continue;
+    gyro.push_back(s.w_b_radps);
+    accel.push_back(s.a_b_mps2);
   }
-  if (window.size() < 2) return false;
-  return spread(window, [](const ImuSample& s) { return s.w_b_radps; }) <= max_gyro_std_radps_ &&
-         spread(window, [](const ImuSample& s) { return s.a_b_mps2; }) <= max_accel_std_mps2_;
+  if (gyro.size() < 2) return false;
+  return rmsDeviation(gyro) <= max_gyro_std_radps_ && rmsDeviation(accel) <= max_accel_std_mps2_;
 }
 
 bool ZeroVelocityDetector::still(const frontend::FrameFeatures& frame) const {
@@ -69,9 +56,7 @@ bool ZeroVelocityDetector::still(const frontend::FrameFeatures& frame) const {
     if (f.age > 1) speeds_px_per_s.push_back(f.velocity_px_per_s.norm());
   }
   if (static_cast<int>(speeds_px_per_s.size()) < params_.min_tracks) return false;
-  auto mid = speeds_px_per_s.begin() + static_cast<std::ptrdiff_t>(speeds_px_per_s.size() / 2);
-  std::nth_element(speeds_px_per_s.begin(), mid, speeds_px_per_s.end());
-  return *mid <= params_.max_flow_px_per_s;
+  return median(std::move(speeds_px_per_s)) <= params_.max_flow_px_per_s;
 }
 
 }  // namespace hvio::estimator

@@ -4,20 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/statistics.h"
 #include "core/time.h"
 
 namespace hvio::imu {
-
-namespace {
-
-// Root mean square deviation of the vectors from their mean (norm of the per-axis std).
-double vectorStd(const std::vector<Vec3>& values, const Vec3& mean) {
-  double sum = 0.0;
-  for (const Vec3& v : values) sum += (v - mean).squaredNorm();
-  return std::sqrt(sum / static_cast<double>(values.size()));
-}
-
-}  // namespace
 
 double gyroBiasSigmaRadps(const StaticAlignment& alignment, double gyro_random_walk, int64_t t_ns) {
   const double mean_variance = alignment.gyro_std_radps * alignment.gyro_std_radps / 3.0 /
@@ -83,8 +73,8 @@ StaticAlignment StaticAligner::align() const {
 
   StaticAlignment out;
   out.num_samples = samples_.size();
-  out.gyro_std_radps = vectorStd(gyro, gyro_mean);
-  out.accel_std_mps2 = vectorStd(accel, accel_mean);
+  out.gyro_std_radps = rmsDeviation(gyro);
+  out.accel_std_mps2 = rmsDeviation(accel);
   out.at_rest = out.gyro_std_radps <= params_.static_max_gyro_std_radps &&
                 out.accel_std_mps2 <= params_.static_max_accel_std_mps2;
 
